@@ -1,0 +1,3 @@
+<!-- One <library> per module nodelet library. -->
+<class_libraries>
+</class_libraries>

@@ -1,0 +1,1 @@
+"""active_hpe: active human pose estimation from a drone (ROS-free Python core)."""

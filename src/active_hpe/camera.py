@@ -1,0 +1,51 @@
+"""Pinhole camera model (optical frame: z forward, x right, y down), the Python twin of
+include/active_hpe/common/pinhole_camera.h."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PinholeCamera:
+    width: int = 640
+    height: int = 480
+    fx: float = 385.0
+    fy: float = 385.0
+    cx: float = 319.5
+    cy: float = 239.5
+
+    def __post_init__(self):
+        for name in ("width", "height", "fx", "fy"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"PinholeCamera.{name} must be > 0, got {getattr(self, name)}")
+
+    @property
+    def matrix(self):
+        """The 3x3 intrinsic matrix K."""
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+    def project(self, points_camera):
+        """Pixels (N, 2) of points (N, 3) in the optical frame; NaN for points at or behind the camera."""
+        p = np.atleast_2d(np.asarray(points_camera, dtype=np.float64))
+        uv = np.full((p.shape[0], 2), np.nan)
+        front = p[:, 2] > 0
+        uv[front, 0] = self.fx * p[front, 0] / p[front, 2] + self.cx
+        uv[front, 1] = self.fy * p[front, 1] / p[front, 2] + self.cy
+        return uv
+
+    def contains(self, uv):
+        """True for pixels inside the image."""
+        uv = np.atleast_2d(uv)
+        return (uv[:, 0] > -0.5) & (uv[:, 1] > -0.5) & (uv[:, 0] < self.width - 0.5) & (uv[:, 1] < self.height - 0.5)
+
+    @classmethod
+    def from_camera_info(cls, msg):
+        """From a sensor_msgs/CameraInfo (its K matrix)."""
+        return cls(width=msg.width, height=msg.height, fx=msg.K[0], fy=msg.K[4], cx=msg.K[2], cy=msg.K[5])
+
+
+def transform_points(T_a_b, points_b):
+    """Points (N, 3) given in frame b, expressed in frame a, with T_a_b a 4x4 homogeneous transform."""
+    T = np.asarray(T_a_b, dtype=np.float64)
+    return np.asarray(points_b, dtype=np.float64) @ T[:3, :3].T + T[:3, 3]

@@ -1,0 +1,1 @@
+# Module control: its ROS-free library, nodelet and gtests are added here.

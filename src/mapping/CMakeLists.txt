@@ -1,0 +1,1 @@
+# Module mapping: its ROS-free library, nodelet and gtests are added here.

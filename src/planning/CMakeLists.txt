@@ -1,0 +1,1 @@
+# Module planning: its ROS-free library, nodelet and gtests are added here.

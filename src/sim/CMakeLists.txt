@@ -1,0 +1,1 @@
+# Module sim: its ROS-free library, nodelet and gtests are added here.
