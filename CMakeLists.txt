@@ -60,7 +60,11 @@ file(GLOB PYTHON_NODES ${PROJECT_SOURCE_DIR}/scripts/*_node)
 catkin_install_python(PROGRAMS ${PYTHON_NODES} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+foreach(data_dir launch config models)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${data_dir})
+    install(DIRECTORY ${data_dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  endif()
+endforeach()
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 # rostests of the Python nodes and of the whole system; C++ rostests live with their module.

@@ -1,0 +1,5 @@
+# TrajServerNodelet (src/control): B-spline -> PositionCommand.
+heartbeat_timeout: 0.5   # s without a planner heartbeat before holding position
+max_yaw_rate: 2.0        # rad/s
+command_rate: 100.0      # Hz
+frame_id: world

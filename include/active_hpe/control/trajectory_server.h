@@ -1,0 +1,76 @@
+#pragma once
+// The trajectory server (Auto-Filmer / EGO-Planner's traj_server, ROS-free): turns the planner's
+// B-splines into full-state setpoints at a fixed rate, limits the yaw rate, and holds position when
+// the planner's heartbeat goes silent, so a dead planner never leaves the vehicle flying an old plan.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "active_hpe/planning/uniform_bspline.h"
+
+namespace active_hpe::control {
+
+struct TrajectoryServerConfig {
+  double heartbeat_timeout = 0.5;  // s without a planner heartbeat before holding position
+  double max_yaw_rate = 2.0;       // rad/s, applied to the commanded yaw
+  double command_rate = 100.0;     // Hz, the rate the nodelet asks for commands
+  void validate() const;
+};
+
+// A trajectory as the planner sends it: position (and optionally yaw and gimbal pitch) splines
+// whose parameter 0 is at start_time.
+struct Trajectory {
+  int64_t id = 0;
+  double start_time = 0.0;  // s
+  planning::UniformBspline position;
+  std::optional<planning::UniformBspline> yaw;    // 1-D, rad; empty: keep the current yaw
+  std::optional<planning::UniformBspline> pitch;  // 1-D, rad positive down; empty: gimbal tracks itself
+};
+
+enum class TrajectoryStatus { kEmpty, kReady, kCompleted, kHold };
+
+struct Command {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  double yaw_dot = 0.0;
+  double gimbal_pitch = 0.0;  // NaN: the gimbal keeps the subject centred itself
+  int64_t trajectory_id = 0;
+  TrajectoryStatus status = TrajectoryStatus::kEmpty;
+};
+
+class TrajectoryServer {
+ public:
+  explicit TrajectoryServer(const TrajectoryServerConfig& config = {});
+
+  // Takes a new trajectory unless its id is not newer than the current one (a reordered or
+  // repeated message); `reason` says why it was refused.
+  bool setTrajectory(Trajectory trajectory, std::string* reason = nullptr);
+  void onHeartbeat(double time);
+
+  // The setpoint at `time`, or nothing before the first trajectory. Time running backwards
+  // (a restarted simulation) forgets the trajectory and starts over.
+  std::optional<Command> commandAt(double time);
+
+  TrajectoryStatus status() const { return last_command_ ? last_command_->status : TrajectoryStatus::kEmpty; }
+
+ private:
+  Command followTrajectory(double time) const;
+  void limitYawRate(double time, Command* command) const;
+  void reset();
+
+  TrajectoryServerConfig config_;
+  std::optional<Trajectory> trajectory_;
+  std::optional<double> last_heartbeat_;
+  std::optional<Command> last_command_;
+  double last_command_time_ = 0.0;
+  bool holding_ = false;
+};
+
+// Wraps an angle to (-pi, pi].
+double wrapAngle(double angle);
+
+}  // namespace active_hpe::control

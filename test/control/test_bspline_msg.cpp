@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include "active_hpe/control/bspline_msg.h"
+
+using active_hpe::control::Trajectory;
+using active_hpe::control::trajectoryFromMsg;
+using active_hpe::control::trajectoryToMsg;
+using active_hpe::planning::UniformBspline;
+
+namespace {
+
+Trajectory sampleTrajectory() {
+  Eigen::MatrixXd control(3, 6);
+  control << 0, 1, 2, 4, 5, 7,  //
+      0, 0, 1, 1, 2, 2,         //
+      1, 1, 1, 2, 2, 2;
+  Eigen::MatrixXd yaw(1, 6);
+  yaw << 0, 0.1, 0.2, 0.3, 0.4, 0.5;
+  return Trajectory{42, 12.5, UniformBspline(control, 3, 0.4), UniformBspline(yaw, 3, 0.4), std::nullopt};
+}
+
+}  // namespace
+
+TEST(BsplineMsg, RoundTripKeepsTheCurve) {
+  const Trajectory original = sampleTrajectory();
+  const active_hpe::Bspline msg = trajectoryToMsg(original, "world");
+  EXPECT_EQ(msg.knots.size(), 6u + 3u + 1u);
+  std::string reason;
+  const std::optional<Trajectory> back = trajectoryFromMsg(msg, &reason);
+  ASSERT_TRUE(back) << reason;
+  EXPECT_EQ(back->id, 42);
+  EXPECT_NEAR(back->start_time, 12.5, 1e-9);
+  ASSERT_TRUE(back->yaw);
+  EXPECT_FALSE(back->pitch);
+  for (double t = 0.0; t <= original.position.duration(); t += 0.05) {
+    EXPECT_NEAR((back->position.evaluate(t) - original.position.evaluate(t)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(back->yaw->evaluate(t)[0], original.yaw->evaluate(t)[0], 1e-12);
+  }
+}
+
+TEST(BsplineMsg, KnotsNotStartingAtTheOrderShiftTheStartTime) {
+  active_hpe::Bspline msg = trajectoryToMsg(sampleTrajectory(), "world");
+  for (double& knot : msg.knots) knot += 1.0;  // knots[order] = 1 s after start_time
+  std::string reason;
+  const std::optional<Trajectory> back = trajectoryFromMsg(msg, &reason);
+  ASSERT_TRUE(back) << reason;
+  EXPECT_NEAR(back->start_time, 13.5, 1e-9);
+}
+
+TEST(BsplineMsg, RejectsMalformedMessages) {
+  const active_hpe::Bspline good = trajectoryToMsg(sampleTrajectory(), "world");
+  std::string reason;
+
+  active_hpe::Bspline msg = good;
+  msg.knots.pop_back();
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+
+  msg = good;
+  msg.knots[4] += 0.1;
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+  EXPECT_NE(reason.find("uniform"), std::string::npos);
+
+  msg = good;
+  msg.pos_pts[2].y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+
+  msg = good;
+  msg.pos_pts.resize(3);
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+
+  msg = good;
+  msg.yaw_pts.resize(2);
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+
+  msg = good;
+  msg.order = 0;
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+}
