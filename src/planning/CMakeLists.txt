@@ -13,6 +13,6 @@ install(TARGETS active_hpe_planning
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name uniform_bspline)
     catkin_add_gtest(test_planning_${test_name} ${PROJECT_SOURCE_DIR}/test/planning/test_${test_name}.cpp)
-    target_link_libraries(test_planning_${test_name} active_hpe_planning)
+    target_link_libraries(test_planning_${test_name} active_hpe_planning gtest_main)
   endforeach()
 endif()
