@@ -10,8 +10,8 @@ import numpy as np
 class PinholeCamera:
     width: int = 640
     height: int = 480
-    fx: float = 385.0
-    fy: float = 385.0
+    fx: float = 615.0
+    fy: float = 615.0
     cx: float = 319.5
     cy: float = 239.5
 

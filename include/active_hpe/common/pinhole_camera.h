@@ -13,8 +13,8 @@ namespace active_hpe {
 struct PinholeCamera {
   int width = 640;
   int height = 480;
-  double fx = 385.0;
-  double fy = 385.0;
+  double fx = 615.0;
+  double fy = 615.0;
   double cx = 319.5;
   double cy = 239.5;
 

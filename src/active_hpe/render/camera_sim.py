@@ -1,0 +1,150 @@
+"""The simulated RGB-D camera without ROS: parameters, renderer, depth sensor and the person.
+
+camera_sim_node reads its private parameters into CameraSimConfig.from_params, builds a
+CameraSimulator and, every frame, hands it the camera pose and the latest person state.
+"""
+
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+
+from ..camera import PinholeCamera
+from ..world import World, load_world
+from .depth_sensor import DEPTH_ENCODINGS, DepthSensor, DepthSensorConfig, encode_depth
+from .renderer import Renderer
+
+PERSON_MASK_ID = 1
+PERSON_MESH = "person"
+
+
+@dataclass
+class CameraSimConfig:
+    # Intrinsics (a D435's colour stream at 640x480, aligned depth uses the same).
+    width: int = 640
+    height: int = 480
+    fx: float = 615.0
+    fy: float = 615.0
+    cx: float = 319.5
+    cy: float = 239.5
+    rate: float = 15.0                 # Hz of sim time
+    frame_id: str = "camera"           # optical frame: z forward, x right, y down
+    world_frame: str = "world"
+    world_description: str = ""        # world YAML of scripts/generate_world; empty: bare ground
+    depth_encoding: str = "32FC1"      # 32FC1 metres | 16UC1 millimetres; 0 = no return
+    depth_min_range: float = 0.2
+    depth_max_range: float = 10.0
+    depth_noise: bool = False
+    depth_noise_coefficient: float = 0.0042
+    seed: int = 0
+    shadows: bool = True
+    render_far: float = 100.0          # m: the colour image sees this far (depth stops at depth_max_range)
+    tf_timeout: float = 0.05           # s to wait for a frame's camera pose (sim or wall time, whichever ends first)
+    render_person: bool = True         # draw the person of /human/state and publish its ground truth
+    person_timeout: float = 0.5        # s: an older person state is stale and not drawn
+
+    def validate(self):
+        def need(condition, name, requirement):
+            if not condition:
+                raise ValueError(f"parameter {name} {requirement}, got {getattr(self, name)!r}")
+
+        for name in ("width", "height"):
+            need(isinstance(getattr(self, name), int) and getattr(self, name) > 0, name, "must be a positive integer")
+        for name in ("fx", "fy", "rate", "render_far", "tf_timeout", "person_timeout"):
+            need(np.isfinite(getattr(self, name)) and getattr(self, name) > 0, name, "must be > 0")
+        for name in ("cx", "cy"):
+            need(np.isfinite(getattr(self, name)), name, "must be finite")
+        need(self.depth_encoding in DEPTH_ENCODINGS, "depth_encoding", f"must be one of {DEPTH_ENCODINGS}")
+        need(bool(self.frame_id), "frame_id", "must not be empty")
+        need(bool(self.world_frame), "world_frame", "must not be empty")
+        need(self.depth_max_range < self.render_far, "depth_max_range", "must be below render_far")
+        self.depth_sensor_config().validate()
+
+    def camera(self):
+        return PinholeCamera(width=self.width, height=self.height, fx=self.fx, fy=self.fy, cx=self.cx, cy=self.cy)
+
+    def depth_sensor_config(self):
+        return DepthSensorConfig(min_range=self.depth_min_range, max_range=self.depth_max_range,
+                                 noise=self.depth_noise, noise_coefficient=self.depth_noise_coefficient, seed=self.seed)
+
+    @classmethod
+    def from_params(cls, params):
+        """From a {name: value} mapping (the node's private parameters); ValueError naming a bad one."""
+        known = {f.name: f for f in fields(cls)}
+        unknown = sorted(set(params) - set(known))
+        if unknown:
+            raise ValueError(f"unknown parameter(s) {unknown}; known: {sorted(known)}")
+        values = {}
+        for name, value in params.items():
+            expected = type(known[name].default)
+            if expected is float and isinstance(value, int) and not isinstance(value, bool):
+                value = float(value)
+            if not isinstance(value, expected) or (expected is int and isinstance(value, bool)):
+                raise ValueError(f"parameter {name} must be a {expected.__name__}, got {value!r}")
+            values[name] = value
+        config = cls(**values)
+        config.validate()
+        return config
+
+
+def matrix_from_translation_quaternion(translation, quaternion):
+    """4x4 transform of a translation (x, y, z) and a unit quaternion (x, y, z, w); ValueError if
+    either is not finite or the quaternion is far from unit length (a corrupt transform)."""
+    t = np.asarray(translation, dtype=np.float64)
+    q = np.asarray(quaternion, dtype=np.float64)
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(q))) or abs(np.linalg.norm(q) - 1.0) > 1e-3:
+        raise ValueError(f"not a rigid transform: translation {t}, quaternion {q}")
+    x, y, z, w = q / np.linalg.norm(q)
+    T = np.eye(4)
+    T[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    T[:3, 3] = t
+    return T
+
+
+@dataclass
+class RgbdFrame:
+    color: np.ndarray        # (H, W, 3) uint8 RGB
+    depth: np.ndarray        # (H, W) in the configured encoding (float32 m or uint16 mm), 0 = no return
+    depth_metres: np.ndarray  # (H, W) float32 exact rendered depth (before the sensor model)
+    mask: np.ndarray         # (H, W) uint8, PERSON_MASK_ID on the person
+
+
+@dataclass
+class CameraSimulator:
+    """Renders a configured camera in a world, optionally with the person, and models the depth sensor."""
+    config: CameraSimConfig
+    world: World = field(default_factory=World)
+
+    def __post_init__(self):
+        self.config.validate()
+        self.camera = self.config.camera()
+        self.renderer = Renderer(self.camera, far=self.config.render_far, shadows=self.config.shadows)
+        self.renderer.set_static_scene(self.world)
+        self.sensor = DepthSensor(self.config.depth_sensor_config())
+
+    @classmethod
+    def from_config(cls, config):
+        """Loads the configured world description (ValueError naming the parameter if it cannot)."""
+        if not config.world_description:
+            return cls(config)
+        try:
+            world = load_world(config.world_description)
+        except (OSError, ValueError) as error:
+            raise ValueError(f"parameter world_description: {error}") from error
+        return cls(config, world)
+
+    def set_person(self, vertices, faces, colors):
+        self.renderer.set_mesh(PERSON_MESH, vertices, faces, colors, PERSON_MASK_ID)
+
+    def remove_person(self):
+        self.renderer.remove_mesh(PERSON_MESH)
+
+    def capture(self, T_world_camera):
+        """One frame from the camera whose optical frame is at T_world_camera (4x4) in world."""
+        result = self.renderer.render(T_world_camera)
+        depth = encode_depth(self.sensor.measure(result.depth), self.config.depth_encoding)
+        return RgbdFrame(color=result.color, depth=depth, depth_metres=result.depth, mask=result.mask)
+
+    def release(self):
+        self.renderer.release()
