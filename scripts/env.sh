@@ -4,11 +4,10 @@
 ACTIVE_HPE_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export ACTIVE_HPE_ROOT
 export ACTIVE_HPE_VENV="${ACTIVE_HPE_VENV:-$ACTIVE_HPE_ROOT/.venv}"
-export PATH="/usr/bin:/bin:$PATH"
-if [ -x "$ACTIVE_HPE_VENV/bin/python3" ]; then
-  export PATH="$ACTIVE_HPE_VENV/bin:$PATH"
-  export VIRTUAL_ENV="$ACTIVE_HPE_VENV"
-fi
+# The venv comes first even before scripts/setup has made it, so that later commands of the same
+# shell use it.
+export PATH="$ACTIVE_HPE_VENV/bin:/usr/bin:/bin:$PATH"
+export VIRTUAL_ENV="$ACTIVE_HPE_VENV"
 export ROS_HOME="${ROS_HOME:-$ACTIVE_HPE_ROOT/.ros}"
 mkdir -p "$ROS_HOME"
 export PYTHONDONTWRITEBYTECODE=1
