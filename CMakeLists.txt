@@ -34,6 +34,10 @@ add_message_files(FILES
   PositionCommand.msg
   PoseMetrics.msg
 )
+add_service_files(FILES
+  SetMode.srv
+  SetWeights.srv
+)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(

@@ -10,4 +10,14 @@
       <description>B-spline trajectories -> PositionCommand at a fixed rate, with a heartbeat watchdog.</description>
     </class>
   </library>
+  <library path="lib/libactive_hpe_mapping_nodelet">
+    <class name="active_hpe/MappingNodelet" type="active_hpe::mapping::MappingNodelet" base_class_type="nodelet::Nodelet">
+      <description>Depth + tf -> occupancy grid and ESDF, shared in-process with the planner (MapRegistry).</description>
+    </class>
+  </library>
+  <library path="lib/libactive_hpe_planning_nodelet">
+    <class name="active_hpe/PlannerNodelet" type="active_hpe::planning::PlannerNodelet" base_class_type="nodelet::Nodelet">
+      <description>Perception-aware tracking planner: viewpoint selection, kinodynamic A*, B-spline optimisation with J_pose.</description>
+    </class>
+  </library>
 </class_libraries>

@@ -1,6 +1,6 @@
 <!-- The trajectory server nodelet in a manager (the planner and mapping nodelets join the same one). -->
 <launch>
-  <arg name="manager" default="planning_manager"/>
+  <arg name="manager" default="active_hpe_manager"/>
   <arg name="start_manager" default="true"/>
   <arg name="bspline_topic" default="/planning/bspline"/>
   <arg name="heartbeat_topic" default="/planning/heartbeat"/>

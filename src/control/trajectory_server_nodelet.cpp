@@ -10,7 +10,7 @@
 #include <mutex>
 
 #include "active_hpe/PositionCommand.h"
-#include "active_hpe/control/bspline_msg.h"
+#include "active_hpe/planning/bspline_msg.h"
 #include "active_hpe/control/trajectory_server.h"
 #include "ros_params.h"
 
@@ -37,7 +37,7 @@ class TrajServerNodelet : public nodelet::Nodelet {
 
   void onBspline(const active_hpe::Bspline::ConstPtr& msg) {
     std::string reason;
-    std::optional<Trajectory> trajectory = trajectoryFromMsg(*msg, &reason);
+    std::optional<Trajectory> trajectory = planning::trajectoryFromMsg(*msg, &reason);
     if (!trajectory) {
       NODELET_WARN_THROTTLE(2.0, "TrajServerNodelet: dropping Bspline %ld: %s", static_cast<long>(msg->trajectory_id), reason.c_str());
       return;

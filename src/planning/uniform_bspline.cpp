@@ -51,15 +51,21 @@ void UniformBspline::basisWeights(int degree, double s, int derivative_order, do
 Eigen::VectorXd UniformBspline::evaluate(double t) const { return evaluateDerivative(t, 0); }
 
 Eigen::VectorXd UniformBspline::evaluateDerivative(double t, int order) const {
-  if (order < 0) throw std::invalid_argument("UniformBspline::evaluateDerivative: order must be >= 0");
-  if (order > degree_) return Eigen::VectorXd::Zero(dimension());
+  Eigen::VectorXd value(dimension());
+  evaluateInto(t, order, value);
+  return value;
+}
+
+void UniformBspline::evaluateInto(double t, int order, Eigen::Ref<Eigen::VectorXd> value) const {
+  if (order < 0) throw std::invalid_argument("UniformBspline::evaluateInto: order must be >= 0");
+  if (value.size() != dimension()) throw std::invalid_argument("UniformBspline::evaluateInto: wrong buffer size");
+  value.setZero();
+  if (order > degree_) return;
   const double u = std::clamp(t, 0.0, duration()) / knot_span_;
   const int span = std::clamp(static_cast<int>(std::floor(u)), 0, numSpans() - 1);
   std::array<double, kMaxDegree + 1> weights;
   basisWeights(degree_, u - span, order, knot_span_, weights.data());
-  Eigen::VectorXd value = Eigen::VectorXd::Zero(dimension());
   for (int r = 0; r <= degree_; ++r) value += weights[r] * control_points_.col(span + r);
-  return value;
 }
 
 UniformBspline UniformBspline::derivative() const {
@@ -96,22 +102,27 @@ UniformBspline UniformBspline::fit(const Eigen::MatrixXd& samples, double sample
   Eigen::MatrixXd b(a.rows(), dim);
   std::array<double, kMaxDegree + 1> weights;
   // Sample k sits at the start of span k (s = 0); the last one at the end of span K - 1 (s = 1).
-  const auto add_row = [&](int row, int span, double s, int order, const Eigen::VectorXd& value) {
+  const auto add_row = [&](int row, int span, double s, int order, const Eigen::VectorXd& value, double weight) {
     basisWeights(degree, s, order, sample_interval, weights.data());
-    for (int r = 0; r <= degree; ++r) a(row, span + r) = weights[r];
-    b.row(row) = value.transpose();
+    for (int r = 0; r <= degree; ++r) a(row, span + r) = weight * weights[r];
+    b.row(row) = weight * value.transpose();
   };
+  // The boundary states weigh much more than the interior samples: a replanned trajectory must
+  // start where the vehicle is, at its velocity, and end at the goal; the residual of an
+  // over-determined fit goes to the interior.
+  constexpr double kBoundaryWeight = 1e3;
   // Fit offsets from the first sample so that an under-determined (high-degree) fit stays
   // translation invariant.
   const Eigen::VectorXd origin = samples.col(0);
-  for (int k = 0; k < last; ++k) add_row(k, k, 0.0, 0, samples.col(k) - origin);
-  add_row(last, last - 1, 1.0, 0, samples.col(last) - origin);
+  add_row(0, 0, 0.0, 0, samples.col(0) - origin, kBoundaryWeight);
+  for (int k = 1; k < last; ++k) add_row(k, k, 0.0, 0, samples.col(k) - origin, 1.0);
+  add_row(last, last - 1, 1.0, 0, samples.col(last) - origin, kBoundaryWeight);
   int row = last + 1;
-  add_row(row++, 0, 0.0, 1, start_velocity);
-  add_row(row++, last - 1, 1.0, 1, end_velocity);
+  add_row(row++, 0, 0.0, 1, start_velocity, kBoundaryWeight);
+  add_row(row++, last - 1, 1.0, 1, end_velocity, kBoundaryWeight);
   if (degree >= 2) {
-    add_row(row++, 0, 0.0, 2, start_acceleration);
-    add_row(row++, last - 1, 1.0, 2, end_acceleration);
+    add_row(row++, 0, 0.0, 2, start_acceleration, kBoundaryWeight);
+    add_row(row++, last - 1, 1.0, 2, end_acceleration, kBoundaryWeight);
   }
   Eigen::MatrixXd offsets = a.completeOrthogonalDecomposition().solve(b);
   Eigen::MatrixXd control_points = offsets.transpose().colwise() + origin;

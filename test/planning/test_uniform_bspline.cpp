@@ -109,6 +109,11 @@ TEST(UniformBspline, EvaluationClampsOutsideTheDomain) {
   const UniformBspline spline(randomPoints(3, 7, 4), 3, 0.2);
   EXPECT_LT((spline.evaluate(-1.0) - spline.evaluate(0.0)).norm(), 1e-15);
   EXPECT_LT((spline.evaluate(99.0) - spline.evaluate(spline.duration())).norm(), 1e-15);
+  Eigen::Vector3d buffer;
+  spline.evaluateInto(0.37, 1, buffer);
+  EXPECT_LT((buffer - spline.evaluateDerivative(0.37, 1)).norm(), 1e-15);
+  Eigen::Vector2d wrong_size;
+  EXPECT_THROW(spline.evaluateInto(0.37, 0, wrong_size), std::invalid_argument);
 }
 
 TEST(UniformBspline, RejectsBadConstruction) {
@@ -153,6 +158,19 @@ TEST(UniformBspline, FitOfAStraightLineAtRestStartsAndEndsAtRest) {
   EXPECT_LT(fitted.evaluateDerivative(0, 1).norm(), 0.2);
   EXPECT_LT(fitted.evaluateDerivative(fitted.duration(), 1).norm(), 0.2);
   EXPECT_LT((fitted.evaluate(1.0) - Eigen::Vector3d(2.5, 0, 1)).norm(), 0.05);
+}
+
+TEST(UniformBspline, FitKeepsTheBoundaryStatesOfAnInconsistentPath) {
+  // A zig-zag that no cubic interpolates: the residual must go to the interior, not to the ends.
+  Eigen::MatrixXd samples(3, 9);
+  for (int k = 0; k <= 8; ++k) samples.col(k) = Eigen::Vector3d(0.4 * k, (k % 2) * 0.3, 1.0);
+  const Eigen::VectorXd start_velocity = Eigen::Vector3d(1.0, 0.5, 0.0), zero = Eigen::VectorXd::Zero(3);
+  const UniformBspline fitted = UniformBspline::fit(samples, 0.2, start_velocity, zero, zero, zero);
+  EXPECT_LT((fitted.evaluate(0.0) - samples.col(0)).norm(), 1e-3);
+  EXPECT_LT((fitted.evaluate(fitted.duration()) - samples.col(8)).norm(), 1e-3);
+  EXPECT_LT((fitted.evaluateDerivative(0.0, 1) - start_velocity).norm(), 1e-2);
+  EXPECT_LT(fitted.evaluateDerivative(fitted.duration(), 1).norm(), 1e-2);
+  EXPECT_LT(fitted.evaluateDerivative(0.0, 2).norm(), 1e-1);
 }
 
 TEST(UniformBspline, FitRejectsMismatchedSizes) {

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "active_hpe/planning/uniform_bspline.h"
+#include "active_hpe/planning/trajectory.h"
 
 namespace active_hpe::control {
 
@@ -19,15 +19,7 @@ struct TrajectoryServerConfig {
   void validate() const;
 };
 
-// A trajectory as the planner sends it: position (and optionally yaw and gimbal pitch) splines
-// whose parameter 0 is at start_time.
-struct Trajectory {
-  int64_t id = 0;
-  double start_time = 0.0;  // s
-  planning::UniformBspline position;
-  std::optional<planning::UniformBspline> yaw;    // 1-D, rad; empty: keep the current yaw
-  std::optional<planning::UniformBspline> pitch;  // 1-D, rad positive down; empty: gimbal tracks itself
-};
+using planning::Trajectory;
 
 enum class TrajectoryStatus { kEmpty, kReady, kCompleted, kHold };
 

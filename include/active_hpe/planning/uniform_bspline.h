@@ -20,6 +20,8 @@ class UniformBspline {
   Eigen::VectorXd evaluate(double t) const;
   // The derivative of the given order (0 = position) at t, without building derivative splines.
   Eigen::VectorXd evaluateDerivative(double t, int order) const;
+  // The same into a caller's buffer of dimension() entries, without allocating (inner loops).
+  void evaluateInto(double t, int order, Eigen::Ref<Eigen::VectorXd> value) const;
 
   // The first derivative, a B-spline of degree - 1 with the same knot span and duration.
   UniformBspline derivative() const;
@@ -36,7 +38,8 @@ class UniformBspline {
 
   // Fits a spline of `degree` whose value at t_k = k * sample_interval is samples.col(k)
   // (k = 0..K) and whose first / second derivatives at both ends are the given ones, in the
-  // least-squares sense (a cubic has K + 3 control points for K + 5 conditions). The result has
+  // least-squares sense (a cubic has K + 3 control points for K + 5 conditions), with the end
+  // positions and derivatives weighted 1000 times more than the interior samples. The result has
   // K + degree control points, knot span sample_interval and duration K * sample_interval.
   // Acceleration conditions need degree >= 2, velocity conditions degree >= 1; lower degrees
   // ignore them. Throws std::invalid_argument on mismatched sizes or fewer than 2 samples.

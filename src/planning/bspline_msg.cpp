@@ -1,8 +1,8 @@
-#include "active_hpe/control/bspline_msg.h"
+#include "active_hpe/planning/bspline_msg.h"
 
 #include <cmath>
 
-namespace active_hpe::control {
+namespace active_hpe::planning {
 namespace {
 
 bool allFinite(const std::vector<double>& values) {
@@ -13,7 +13,7 @@ bool allFinite(const std::vector<double>& values) {
 
 // A 1-D spline of `degree` from control points with knot span dt; empty points give nothing.
 bool scalarSpline(const std::vector<double>& points, int degree, double dt, const char* name,
-                  std::optional<planning::UniformBspline>* spline, std::string* reason) {
+                  std::optional<UniformBspline>* spline, std::string* reason) {
   if (points.empty()) return true;
   if (static_cast<int>(points.size()) <= degree || !(dt > 0.0) || !std::isfinite(dt) || !allFinite(points)) {
     *reason = std::string(name) + ": need more than `order` finite control points and yaw_dt > 0";
@@ -29,7 +29,7 @@ bool scalarSpline(const std::vector<double>& points, int degree, double dt, cons
 std::optional<Trajectory> trajectoryFromMsg(const active_hpe::Bspline& msg, std::string* reason) {
   const int degree = msg.order;
   const int n_points = static_cast<int>(msg.pos_pts.size());
-  if (degree < 1 || degree > planning::UniformBspline::kMaxDegree || n_points <= degree) {
+  if (degree < 1 || degree > UniformBspline::kMaxDegree || n_points <= degree) {
     *reason = "order " + std::to_string(degree) + " with " + std::to_string(n_points) + " control points";
     return std::nullopt;
   }
@@ -52,13 +52,13 @@ std::optional<Trajectory> trajectoryFromMsg(const active_hpe::Bspline& msg, std:
     *reason = "non-finite position control points";
     return std::nullopt;
   }
-  std::optional<planning::UniformBspline> yaw, pitch;
+  std::optional<UniformBspline> yaw, pitch;
   if (!scalarSpline(msg.yaw_pts, degree, msg.yaw_dt, "yaw_pts", &yaw, reason) ||
       !scalarSpline(msg.pitch_pts, degree, msg.yaw_dt, "pitch_pts", &pitch, reason))
     return std::nullopt;
   // The spline's parameter 0 sits at knots[order]: shift start_time if the sender's knots do not start there.
   const double start_time = msg.start_time.toSec() + msg.knots[degree];
-  return Trajectory{msg.trajectory_id, start_time, planning::UniformBspline(std::move(control), degree, span),
+  return Trajectory{msg.trajectory_id, start_time, UniformBspline(std::move(control), degree, span),
                     std::move(yaw), std::move(pitch)};
 }
 
@@ -77,7 +77,7 @@ active_hpe::Bspline trajectoryToMsg(const Trajectory& trajectory, const std::str
     msg.pos_pts[i].y = control(1, i);
     msg.pos_pts[i].z = control(2, i);
   }
-  auto copy_scalar = [&](const std::optional<planning::UniformBspline>& spline, std::vector<double>* out) {
+  auto copy_scalar = [&](const std::optional<UniformBspline>& spline, std::vector<double>* out) {
     if (!spline) return;
     const Eigen::MatrixXd& points = spline->controlPoints();
     out->assign(points.data(), points.data() + points.size());
@@ -88,4 +88,4 @@ active_hpe::Bspline trajectoryToMsg(const Trajectory& trajectory, const std::str
   return msg;
 }
 
-}  // namespace active_hpe::control
+}  // namespace active_hpe::planning

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
-#include "active_hpe/control/bspline_msg.h"
+#include "active_hpe/planning/bspline_msg.h"
 
-using active_hpe::control::Trajectory;
-using active_hpe::control::trajectoryFromMsg;
-using active_hpe::control::trajectoryToMsg;
+using active_hpe::planning::Trajectory;
+using active_hpe::planning::trajectoryFromMsg;
+using active_hpe::planning::trajectoryToMsg;
 using active_hpe::planning::UniformBspline;
 
 namespace {

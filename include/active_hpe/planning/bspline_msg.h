@@ -1,14 +1,14 @@
 #pragma once
-// Conversions between active_hpe/Bspline messages and the library's Trajectory: the planner
-// writes them, the trajectory server reads them.
+// Conversions between active_hpe/Bspline messages and Trajectory: the planner writes them, the
+// trajectory server reads them.
 
 #include <optional>
 #include <string>
 
 #include "active_hpe/Bspline.h"
-#include "active_hpe/control/trajectory_server.h"
+#include "active_hpe/planning/trajectory.h"
 
-namespace active_hpe::control {
+namespace active_hpe::planning {
 
 // Checks and converts a message; on malformed input (too few control points, a knot vector that
 // is not uniform or does not match, non-finite values) returns nothing and says why in `reason`.
@@ -16,4 +16,4 @@ std::optional<Trajectory> trajectoryFromMsg(const active_hpe::Bspline& msg, std:
 
 active_hpe::Bspline trajectoryToMsg(const Trajectory& trajectory, const std::string& frame_id);
 
-}  // namespace active_hpe::control
+}  // namespace active_hpe::planning

@@ -1,0 +1,31 @@
+# MappingNodelet (src/mapping): private parameters; names are the library's Config fields.
+# Defaults are the paper's local map (0.2 m cells, 10 x 10 x 4 m window following the drone).
+
+world_frame: world
+map_name: local_map             # MapRegistry name: the planner nodelet reads the same one
+
+# OccupancyGridConfig
+resolution: 0.2                 # m
+window_size: [10.0, 10.0, 4.0]  # m, centred on the camera, moves with it (ring buffer)
+probability_hit: 0.70
+probability_miss: 0.35
+clamp_min: 0.12
+clamp_max: 0.97
+occupancy_threshold: 0.80
+inflation_radius: 0.3           # m, isInflatedOccupied (planner front end)
+merge_rays_by_end_cell: true    # one ray per end cell and frame (much faster, covers the frustum)
+
+# DepthProjectorConfig
+skip_pixel: 2
+min_range: 0.2                  # m
+max_range: 5.0                  # m: farther returns only clear free space up to here
+clear_no_return: false          # true: pixels without a return clear free space up to max_range
+
+# EsdfConfig
+unknown_as_occupied: false
+max_distance: 100.0             # m
+
+visualization_rate: 2.0         # Hz (sim time) of ~occupied_voxels, ~inflated_voxels, ~esdf_slice; 0: off
+esdf_slice_height: 1.5          # m (world z)
+prior_map: ""                   # .bt (e.g. config/worlds/<name>/world.bt) loaded as the window moves
+save_map_path: active_hpe_map.bt  # ~save_map writes here (relative paths: the node's working dir)

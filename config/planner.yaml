@@ -1,0 +1,35 @@
+# PlannerNodelet (src/planning): perception-aware tracking planner. Every key is optional (the
+# library's defaults); a value that makes no sense stops the nodelet at start, naming it.
+map_name: local_map          # the MappingNodelet's map_name (MapRegistry, same manager)
+frame_id: world
+mode: active                 # active | front | side | back (also at run time: ~set_mode)
+replan_rate: 15.0            # Hz (the paper's navigation rate)
+safety_check_rate: 20.0      # Hz: the executing trajectory against the latest map
+replan_latency: 0.05         # s: a new trajectory starts this far ahead of now
+max_tracking_error: 1.0      # m: replan from odometry when farther from the trajectory
+
+max_velocity: 2.5            # m/s, path speed
+max_acceleration: 3.0        # m/s^2
+optimizer:
+  lambda_p: 2.0              # weight of J_pose (active mode only)
+  safety_margin: 0.7         # m: rho of the collision penalty
+  min_clearance: 0.4         # m of ESDF: a trajectory closer than this to an obstacle is refused
+field:                       # the preferred band of viewing distances from the subject's pelvis
+  min_distance: 3.5
+  max_distance: 5.0
+pesdf:
+  lambda: 0.5                # P = lambda * perception + (1 - lambda) * ESDF
+  rho: 1.0                   # m
+viewpoints:
+  look_at_height: 1.0        # m above the ground: the pelvis, where the hemisphere is centred
+  collision_margin: 0.8      # m of ESDF at a viewpoint
+  min_height: 1.0
+  max_height: 3.5
+  switch_gain: 0.05          # a new view must be this much better to take over
+prediction_time: 0.5         # s: the goal is placed where the subject will be
+field_hold_time: 1.5         # s: an older field no longer guides; then the default view
+default_view_angle_deg: 0.0  # from the subject's heading, without a field (front)
+baseline_elevation_deg: 20.0 # fixed-view modes
+odometry_timeout: 0.5        # s: older odometry -> EMERGENCY_STOP
+subject_timeout: 1.0         # s: older subject -> HOVER, turned towards its last position
+max_plan_failures: 5

@@ -1,0 +1,21 @@
+# PoseErrNet settings. scripts/train_poseerrnet reads `model` and `training` (keys of
+# active_hpe.poseerrnet.model.ModelConfig and training.TrainConfig); the HPE node reads `model_path`.
+model_path: models/poseerrnet.onnx   # relative to the package root
+model:
+  encoder_widths: [128, 96, 64, 32]    # 4 encoder layers, the last is the bottleneck
+  decoder_widths: [64, 96, 128]        # + the output layer = 4 decoder layers
+  dropout: 0.0                         # after every hidden layer, training only
+training:
+  max_epochs: 300
+  patience: 25
+  batch_size: 256
+  learning_rate: 0.001
+  weight_decay: 0.00001
+  huber_delta: 0.0           # 0: mean squared error; > 0: Huber loss (misses pull less)
+  keypoint_noise: 0.01       # spine lengths
+  confidence_noise: 0.05
+  mirror: true               # also train on mirror images (left <-> right, azimuths reversed)
+  seed: 0
+  split_fractions: [0.8, 0.1, 0.1]
+  split_seed: 0
+  num_threads: 1

@@ -1,0 +1,49 @@
+#pragma once
+// Depth image -> 3-D points in the world, ready for OccupancyGrid::integrate().
+//
+// Depth is along the optical z axis (sensor_msgs convention): 16UC1 in millimetres or 32FC1 in
+// metres. Ranges are Euclidean distances from the camera centre. A pixel whose depth is 0, NaN, Inf
+// or negative is "no return"; a return beyond max_range is cut at max_range and only clears space.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "active_hpe/common/pinhole_camera.h"
+
+namespace active_hpe::mapping {
+
+struct DepthProjectorConfig {
+  int skip_pixel = 2;          // use every n-th pixel in u and v
+  double min_range = 0.2;      // m: closer returns are dropped (propellers, noise)
+  double max_range = 5.0;      // m
+  // Rays that return nothing clear free space up to max_range (fine in simulation; a real sensor
+  // also returns nothing on black or shiny surfaces, so it is off by default).
+  bool clear_no_return = false;
+
+  void validate() const;  // throws std::invalid_argument naming the bad field
+};
+
+struct ProjectedDepth {
+  std::vector<Eigen::Vector3d> hits;           // world points of the returns
+  std::vector<Eigen::Vector3d> free_ray_ends;  // world points at max_range of rays that saw nothing closer
+};
+
+class DepthProjector {
+ public:
+  explicit DepthProjector(const DepthProjectorConfig& config = {});
+
+  const DepthProjectorConfig& config() const { return config_; }
+
+  // Throws std::invalid_argument on an unsupported encoding or an image whose size differs from the
+  // camera's. `out` is cleared first (its capacity is reused).
+  void project(const cv::Mat& depth, const PinholeCamera& camera, const Eigen::Isometry3d& T_world_camera,
+               ProjectedDepth* out) const;
+
+ private:
+  DepthProjectorConfig config_;
+};
+
+}  // namespace active_hpe::mapping

@@ -1,0 +1,109 @@
+#pragma once
+// One replanning cycle of the subject-tracking planner (the PlannerNodelet's brain, without ROS):
+//  1. predict the subject a short time ahead (constant velocity);
+//  2. choose the goal viewpoint: in `active` mode from PoseErrNet's perception field through the
+//     ViewpointSelector, with J_pose over the P-ESDF in the optimizer; in the Auto-Filmer-style
+//     baselines `front`, `side`, `back` at a fixed view angle (0, 90, 180 deg) from the subject's
+//     heading, without J_pose; a field too old falls back to the default view;
+//  3. plan to it (kinodynamic A* + B-spline optimisation, TrajectoryPlanner);
+//  4. add yaw and gimbal pitch splines that keep the subject centred along the way.
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "active_hpe/mapping/map_snapshot.h"
+#include "active_hpe/planning/pesdf.h"
+#include "active_hpe/planning/trajectory.h"
+#include "active_hpe/planning/trajectory_planner.h"
+#include "active_hpe/planning/viewpoint_selector.h"
+
+namespace active_hpe::planning {
+
+enum class ViewMode { kActive, kFront, kSide, kBack };
+const char* toString(ViewMode mode);
+std::optional<ViewMode> parseViewMode(const std::string& name);
+
+struct SubjectState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // root: on the ground under the pelvis
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double heading = 0.0;  // rad, world yaw of the facing direction
+  double stamp = 0.0;    // s
+  Eigen::Vector3d predict(double time) const { return position + (time - stamp) * velocity; }
+};
+
+// A PerceptionField message's content.
+struct FieldObservation {
+  int num_azimuth = 0;
+  std::vector<double> elevations;  // rad
+  std::vector<float> errors;       // e * num_azimuth + a
+  double camera_bearing = 0.0;     // rad: world yaw from the subject to the camera that took the image
+  double stamp = 0.0;              // s
+};
+
+struct VehicleState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+};
+
+struct TrackingPlannerConfig {
+  TrajectoryPlannerConfig trajectory;
+  ViewpointSelectorConfig viewpoints;
+  PerceptionFieldConfig field;
+  PEsdfConfig pesdf;
+  ViewMode mode = ViewMode::kActive;
+  double prediction_time = 1.0;        // s: the goal is placed where the subject will be then
+  double field_hold_time = 1.5;        // s: an older field no longer guides
+  double default_view_angle = 0.0;     // rad from the heading, without a field (front)
+  double baseline_elevation = 0.35;    // rad above the horizontal, fixed-view modes and the default view
+  double goal_search_step = 0.2618;    // rad (15 deg): a fixed view in collision looks this far to each side
+  int goal_search_steps = 6;
+  void validate() const;  // throws std::invalid_argument naming the bad field
+};
+
+struct TrackingPlan {
+  PlanResult path;                        // status and the position spline
+  std::optional<Trajectory> trajectory;   // position + yaw + pitch, start_time = the request's time (id 0)
+  std::optional<Eigen::Vector3d> goal;    // empty: no usable viewpoint
+  std::string goal_reason;
+  std::optional<ViewpointDecision> decision;  // active mode with a field
+  double front_end_ms = 0.0, optimization_ms = 0.0, total_ms = 0.0;  // wall time, for diagnostics only
+  bool ok() const { return trajectory.has_value(); }
+};
+
+class TrackingPlanner {
+ public:
+  explicit TrackingPlanner(const TrackingPlannerConfig& config = {});
+
+  const TrackingPlannerConfig& config() const { return config_; }
+  void setMode(ViewMode mode);
+  // The run-time weights: lambda of the P-ESDF merge, lambda_p of J_pose, the viewing distance band.
+  void setWeights(double lambda, double lambda_p, double min_distance, double max_distance);
+
+  TrackingPlan plan(double time, const VehicleState& vehicle, const SubjectState& subject,
+                    const FieldObservation* field, const mapping::MapSnapshot& map);
+
+  // The P-ESDF of the last active plan (for rviz).
+  const PEsdf& pesdf() const { return pesdf_; }
+  // The field of the last active plan, placed at the predicted subject.
+  const std::optional<PerceptionField>& lastField() const { return last_field_; }
+
+ private:
+  std::optional<Eigen::Vector3d> fixedViewGoal(double view_angle, const Eigen::Vector3d& subject, double heading,
+                                               const mapping::MapSnapshot& map, std::string* reason) const;
+  void addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject, Trajectory* trajectory) const;
+  void rebuildPlanners();
+
+  TrackingPlannerConfig config_;
+  TrajectoryPlanner trajectory_planner_;
+  ViewpointSelector selector_;
+  PEsdf pesdf_;
+  std::optional<PerceptionField> last_field_;
+  double pesdf_field_stamp_ = -1.0;
+  std::uint64_t pesdf_map_sequence_ = 0;
+};
+
+}  // namespace active_hpe::planning

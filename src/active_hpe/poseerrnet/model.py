@@ -1,0 +1,69 @@
+"""PoseErrNet: the paper's auto-encoder (4 encoder + 4 decoder layers) from the normalised skeleton
+and the camera's elevation to the camera-relative A x E map of per-view errors."""
+
+from dataclasses import dataclass, field
+
+import torch
+from torch import nn
+
+from .features import NUM_FEATURES
+
+
+@dataclass
+class ModelConfig:
+    # Widths of the 4 encoder layers (the last is the bottleneck) and of the first 3 decoder layers;
+    # the 4th decoder layer outputs the A x E map.
+    encoder_widths: tuple = field(default=(128, 96, 64, 32))
+    decoder_widths: tuple = field(default=(64, 96, 128))
+    # Dropout after every hidden layer while training: the targets are noisy (an HPE miss scores 1)
+    # and a few hundred poses are easy to memorise.
+    dropout: float = 0.0
+
+    def validate(self):
+        if len(self.encoder_widths) != 4 or any(int(w) < 1 for w in self.encoder_widths):
+            raise ValueError(f"ModelConfig.encoder_widths must be 4 positive widths, got {self.encoder_widths}")
+        if len(self.decoder_widths) != 3 or any(int(w) < 1 for w in self.decoder_widths):
+            raise ValueError(f"ModelConfig.decoder_widths must be 3 positive widths, got {self.decoder_widths}")
+        if not 0.0 <= self.dropout < 1.0:
+            raise ValueError(f"ModelConfig.dropout must be in [0, 1), got {self.dropout}")
+        return self
+
+
+class PoseErrNet(nn.Module):
+    """features (N, NUM_FEATURES) -> errors (N, A, E) in (0, 1)."""
+
+    def __init__(self, grid_shape, config=None):
+        super().__init__()
+        self.config = (config or ModelConfig()).validate()
+        self.grid_shape = tuple(int(n) for n in grid_shape)
+        encoder_widths = [NUM_FEATURES, *self.config.encoder_widths]
+        decoder_widths = [encoder_widths[-1], *self.config.decoder_widths]
+        dropout = self.config.dropout
+        self.encoder = nn.Sequential(*_dense_elu_layers(encoder_widths, dropout))
+        # Errors live in [0, 1]: a sigmoid output keeps every prediction a valid error.
+        self.decoder = nn.Sequential(*_dense_elu_layers(decoder_widths, dropout),
+                                     nn.Linear(decoder_widths[-1], self.grid_shape[0] * self.grid_shape[1]),
+                                     nn.Sigmoid())
+
+    def forward(self, features):
+        return self.decoder(self.encoder(features)).reshape(-1, *self.grid_shape)
+
+    def num_parameters(self):
+        return sum(p.numel() for p in self.parameters())
+
+
+def _dense_elu_layers(widths, dropout):
+    # ELU rather than ReLU: a smooth map from keypoints to errors keeps the output steady under the
+    # small keypoint jitter that perturbed images give (the robustness table).
+    layers = []
+    for n_in, n_out in zip(widths[:-1], widths[1:]):
+        layers += [nn.Linear(n_in, n_out), nn.ELU()] + ([nn.Dropout(dropout)] if dropout > 0 else [])
+    return layers
+
+
+def set_output_bias(model, mean_map):
+    """Starts the output at the training set's mean map (logit of it), so training begins at the
+    mean-map baseline and only has to learn what the skeleton adds."""
+    mean = torch.as_tensor(mean_map, dtype=torch.float32).reshape(-1).clamp(1e-4, 1 - 1e-4)
+    with torch.no_grad():
+        model.decoder[-2].bias.copy_(torch.log(mean / (1 - mean)))

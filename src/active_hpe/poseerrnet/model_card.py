@@ -1,0 +1,74 @@
+"""The model card (models/poseerrnet.md), written from a training report; the robustness table
+goes into its own marked section so that scripts/robustness_table can replace it later."""
+
+import re
+from pathlib import Path
+
+ROBUSTNESS_BEGIN, ROBUSTNESS_END = "<!-- robustness:begin -->", "<!-- robustness:end -->"
+NOT_YET_RUN = "Not yet run: `scripts/robustness_table --frames FOLDER --model-card models/poseerrnet.md`."
+
+
+def write_model_card(path, report, quality_markdown):
+    model, training, meta = report["model"], report["training"], report["dataset_metadata"]
+    sources = ", ".join(f"{name} {count}" for name, count in sorted(report["pose_sources"].items()))
+    used, planned = sum(report["poses"].values()), meta.get("num_poses")
+    status = (f"\n**Provisional:** trained on the {used} poses that existed of the {planned} the dataset's generation "
+              "plans; retrain with the command below once it is complete.\n"
+              if planned is not None and used < planned else "")
+    text = f"""# PoseErrNet (models/poseerrnet.onnx)
+
+From one 2-D skeleton (18 keypoints, COCO-17 + neck, with confidences, seen by a camera at a known
+elevation) to the predicted per-view HPE error at every cell of the hemisphere grid: the paper's
+"3D perception guidance field". Written by `scripts/train_poseerrnet`; see `src/active_hpe/poseerrnet/`.
+{status}
+## Interface
+- Input `features` (N, 55) float32: the keypoints normalised by `active_hpe.normalization.normalize`
+  (spine midpoint at 0, spine pointing up, spine length 1; x, y of the 18 keypoints, 0 where missing),
+  the 18 confidences (0 where missing), the camera's elevation in rad.
+- Output `errors` (N, {report['grid']['num_azimuth']}, {len(report['grid']['elevations_deg'])}) float32 in (0, 1):
+  camera-relative azimuth columns (column 0 = the camera that saw the skeleton, counter-clockwise seen from
+  above, {360 / report['grid']['num_azimuth']:g} deg steps) x absolute elevations {report['grid']['elevations_deg']} deg.
+  The per-view error is DESIGN.md's (mean over the 17 COCO keypoints of min(1, pixel error / s)).
+- Grid and input layout are in the ONNX metadata (`active_hpe.grid`, `active_hpe.features`).
+- Use: `active_hpe.poseerrnet.PoseErrNetRuntime(path).predict(xy, confidence, elevation_rad)`
+  -> `(errors or None, NormalizationStatus)`; single-threaded onnxruntime.
+
+## Data
+- Dataset: `{report['dataset']}` (source `{meta.get('source')}`, HPE `{meta.get('hpe_backend')}`,
+  generator `{meta.get('generator_version')}`, seed {meta.get('seed')}).
+- Poses: {sum(report['poses'].values())} ({sources}), split by pose: train {report['poses']['train']},
+  validation {report['poses']['val']}, test {report['poses']['test']} (seed {training['split_seed']}).
+- Samples (pose x input view, views without a normalisable skeleton dropped): train
+  {report['samples']['train']}, validation {report['samples']['val']}, test {report['samples']['test']}.
+
+## Model and training
+- Auto-encoder, 4 encoder layers {model['encoder_widths']} + 4 decoder layers {model['decoder_widths']} + output,
+  ELU, dropout {model['dropout']}, sigmoid output: {model['parameters']} parameters, {model['onnx_bytes'] / 1024:.0f} KiB ONNX.
+- Adam (lr {training['learning_rate']}, weight decay {training['weight_decay']}), batch {training['batch_size']},
+  MSE, keypoint jitter {training['keypoint_noise']} spine lengths, confidence jitter {training['confidence_noise']};
+  early stopping (patience {training['patience']}): best epoch {training['best_epoch']} of {training['epochs_run']},
+  validation MSE {training['best_val_mse']:.6f}; {training['seconds']:.0f} s on {training['num_threads']} CPU thread(s).
+- Command: `{report['command']}`
+
+## Quality on the held-out {report['held_out_split']} poses
+The best view is the argmin cell of a map. Front view = the person's front (absolute azimuth 0) at the
+lowest elevation; oracle = the true best view.
+
+{quality_markdown}
+
+## Robustness (the paper's Table II)
+{ROBUSTNESS_BEGIN}
+{NOT_YET_RUN}
+{ROBUSTNESS_END}
+"""
+    Path(path).write_text(text, encoding="utf-8")
+
+
+def replace_robustness_section(path, markdown):
+    """Puts `markdown` between the robustness markers of an existing model card."""
+    text = Path(path).read_text(encoding="utf-8")
+    pattern = re.compile(re.escape(ROBUSTNESS_BEGIN) + ".*?" + re.escape(ROBUSTNESS_END), re.S)
+    if not pattern.search(text):
+        raise ValueError(f"{path} has no robustness section ({ROBUSTNESS_BEGIN} ... {ROBUSTNESS_END})")
+    Path(path).write_text(pattern.sub(lambda _: f"{ROBUSTNESS_BEGIN}\n{markdown}\n{ROBUSTNESS_END}", text),
+                          encoding="utf-8")

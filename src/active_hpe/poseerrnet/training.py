@@ -1,0 +1,152 @@
+"""Training PoseErrNet on the CPU: Adam on the mean squared (or Huber) error, keypoint-jitter and
+mirror augmentation, early stopping on the validation loss (the best epoch's weights are kept)."""
+
+import copy
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from .features import CONFIDENCES, COORDINATES, mirror_features, mirror_maps
+from .model import PoseErrNet, set_output_bias
+
+
+@dataclass
+class TrainConfig:
+    max_epochs: int = 300
+    patience: int = 25              # epochs without a better validation loss before stopping
+    batch_size: int = 256
+    learning_rate: float = 1e-3
+    weight_decay: float = 1e-5
+    # 0: mean squared error (predicts the expected error). > 0: Huber loss with this delta, which
+    # lets the rare HPE misses (error 1) pull less than the view-to-view structure of the rest.
+    huber_delta: float = 0.0
+    # Augmentation: Gaussian jitter on the detected keypoints (spine lengths) and on confidences, as
+    # a second HPE run on a slightly different image would give.
+    keypoint_noise: float = 0.01
+    confidence_noise: float = 0.05
+    # Also train on every sample's mirror image (left <-> right, azimuths reversed): HPE error is
+    # statistically mirror-symmetric, and it doubles what a small dataset shows.
+    mirror: bool = True
+    seed: int = 0
+    split_fractions: tuple = field(default=(0.8, 0.1, 0.1))
+    split_seed: int = 0
+    num_threads: int = 1
+
+    def validate(self):
+        for name in ("max_epochs", "patience", "batch_size", "num_threads"):
+            if int(getattr(self, name)) < 1:
+                raise ValueError(f"TrainConfig.{name} must be >= 1, got {getattr(self, name)}")
+        if not self.learning_rate > 0:
+            raise ValueError(f"TrainConfig.learning_rate must be > 0, got {self.learning_rate}")
+        for name in ("weight_decay", "huber_delta", "keypoint_noise", "confidence_noise"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"TrainConfig.{name} must be >= 0, got {getattr(self, name)}")
+        if not isinstance(self.mirror, bool):
+            raise ValueError(f"TrainConfig.mirror must be true or false, got {self.mirror!r}")
+        f = np.asarray(self.split_fractions, dtype=float)
+        if f.shape != (3,) or np.any(f < 0) or not np.isclose(f.sum(), 1.0) or f[0] == 0 or f[1] == 0:
+            raise ValueError(f"TrainConfig.split_fractions must be (train > 0, val > 0, test >= 0) summing to 1, "
+                             f"got {self.split_fractions}")
+        return self
+
+
+@dataclass
+class TrainResult:
+    model: PoseErrNet               # the weights of the best validation epoch, in eval mode
+    train_loss: list                # per epoch (augmented batches)
+    val_loss: list                  # per epoch (the training loss on the validation split)
+    best_epoch: int                 # 0-based
+    mean_map: np.ndarray            # (A, E) mean training target (known cells): the baseline to beat
+
+
+def _loss_sum(prediction, target, huber_delta=0.0):
+    """(sum of per-cell losses, number of cells) over the known cells (an imported capture's map has
+    NaN where no camera saw the pose). huber_delta 0: squared error; > 0: Huber loss."""
+    known = torch.isfinite(target)
+    residual = torch.where(known, prediction - torch.nan_to_num(target), torch.zeros_like(prediction))
+    if huber_delta > 0:
+        losses = torch.nn.functional.huber_loss(residual, torch.zeros_like(residual), reduction="none",
+                                                delta=huber_delta)
+    else:
+        losses = residual ** 2
+    return torch.sum(losses), torch.count_nonzero(known)
+
+
+def mean_loss(model, samples, huber_delta=0.0, batch_size=4096):
+    """Mean per-cell loss of the model's maps against the samples' targets (default: the MSE)."""
+    model.eval()
+    total, count = 0.0, 0
+    with torch.no_grad():
+        for start in range(0, len(samples), batch_size):
+            x = torch.from_numpy(samples.features[start:start + batch_size])
+            y = torch.from_numpy(samples.targets[start:start + batch_size])
+            loss, cells = _loss_sum(model(x), y, huber_delta)
+            total, count = total + float(loss), count + int(cells)
+    return total / max(count, 1)
+
+
+def predict(model, features, batch_size=4096):
+    """(N, A, E) float32 maps of the model for features (N, NUM_FEATURES)."""
+    model.eval()
+    with torch.no_grad():
+        return np.concatenate([model(torch.from_numpy(features[s:s + batch_size])).numpy()
+                               for s in range(0, len(features), batch_size)])
+
+
+def _augment(x, config, generator):
+    detected = x[:, CONFIDENCES] > 0
+    coordinate_mask = detected.repeat_interleave(2, dim=1).float()
+    x = x.clone()
+    x[:, COORDINATES] += config.keypoint_noise * coordinate_mask * torch.randn(
+        x.shape[0], coordinate_mask.shape[1], generator=generator)
+    jitter = 1.0 + config.confidence_noise * torch.randn(x.shape[0], detected.shape[1], generator=generator)
+    x[:, CONFIDENCES] = torch.where(detected, (x[:, CONFIDENCES] * jitter).clamp(1e-3, 1.0), x[:, CONFIDENCES])
+    return x
+
+
+def train(train_samples, val_samples, grid_shape, model_config=None, config=None, on_epoch=None):
+    """Trains a PoseErrNet; on_epoch(epoch, train_loss, val_loss) is called after every epoch."""
+    config = (config or TrainConfig()).validate()
+    if len(train_samples) == 0 or len(val_samples) == 0:
+        raise ValueError(f"training needs samples in both splits, got {len(train_samples)} train and "
+                         f"{len(val_samples)} val")
+    torch.set_num_threads(config.num_threads)
+    torch.manual_seed(config.seed)
+    generator = torch.Generator().manual_seed(config.seed)
+    model = PoseErrNet(grid_shape, model_config)
+    mean_map = np.nanmean(train_samples.targets, axis=0)
+    set_output_bias(model, mean_map)
+    optimizer = torch.optim.Adam(model.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay)
+    x_all, y_all = train_samples.features, train_samples.targets
+    if config.mirror:
+        x_all = np.concatenate([x_all, mirror_features(x_all)])
+        y_all = np.concatenate([y_all, mirror_maps(y_all)])
+    x_all, y_all = torch.from_numpy(x_all), torch.from_numpy(y_all)
+    train_loss, val_loss = [], []
+    best_state, best_epoch, best_val = None, -1, np.inf
+    for epoch in range(config.max_epochs):
+        model.train()
+        order = torch.randperm(len(x_all), generator=generator)
+        epoch_loss = 0.0
+        for start in range(0, len(order), config.batch_size):
+            batch = order[start:start + config.batch_size]
+            x = _augment(x_all[batch], config, generator)
+            loss_sum, cells = _loss_sum(model(x), y_all[batch], config.huber_delta)
+            loss = loss_sum / cells.clamp(min=1)
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+            epoch_loss += float(loss) * len(batch)
+        train_loss.append(epoch_loss / len(order))
+        val_loss.append(mean_loss(model, val_samples, config.huber_delta))
+        if on_epoch is not None:
+            on_epoch(epoch, train_loss[-1], val_loss[-1])
+        if val_loss[-1] < best_val:
+            best_state, best_epoch, best_val = copy.deepcopy(model.state_dict()), epoch, val_loss[-1]
+        elif epoch - best_epoch >= config.patience:
+            break
+    model.load_state_dict(best_state)
+    model.eval()
+    return TrainResult(model=model, train_loss=train_loss, val_loss=val_loss, best_epoch=best_epoch,
+                       mean_map=mean_map)

@@ -1,0 +1,73 @@
+#include "ros_params.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace active_hpe::mapping {
+namespace {
+
+template <typename T>
+void read(const ros::NodeHandle& nh, const std::string& name, T* value) {
+  nh.param(name, *value, *value);
+}
+
+// The Configs name their fields; say which ROS parameter that is.
+template <typename Config>
+void validateAs(const Config& config, const std::string& namespace_name) {
+  try {
+    config.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("bad parameter in " + namespace_name + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+MappingNodeConfig readMappingParameters(const ros::NodeHandle& nh) {
+  MappingNodeConfig c;
+  OccupancyGridConfig& g = c.grid;
+  read(nh, "resolution", &g.resolution);
+  std::vector<double> window_size{g.window_size.x(), g.window_size.y(), g.window_size.z()};
+  read(nh, "window_size", &window_size);
+  if (window_size.size() != 3)
+    throw std::invalid_argument("parameter " + nh.resolveName("window_size") + " must have 3 entries (x, y, z in m)");
+  g.window_size = Eigen::Vector3d(window_size[0], window_size[1], window_size[2]);
+  read(nh, "probability_hit", &g.probability_hit);
+  read(nh, "probability_miss", &g.probability_miss);
+  read(nh, "clamp_min", &g.clamp_min);
+  read(nh, "clamp_max", &g.clamp_max);
+  read(nh, "occupancy_threshold", &g.occupancy_threshold);
+  read(nh, "inflation_radius", &g.inflation_radius);
+  read(nh, "merge_rays_by_end_cell", &g.merge_rays_by_end_cell);
+
+  DepthProjectorConfig& p = c.projector;
+  read(nh, "skip_pixel", &p.skip_pixel);
+  read(nh, "min_range", &p.min_range);
+  read(nh, "max_range", &p.max_range);
+  read(nh, "clear_no_return", &p.clear_no_return);
+
+  read(nh, "unknown_as_occupied", &c.esdf.unknown_as_occupied);
+  read(nh, "max_distance", &c.esdf.max_distance);
+
+  read(nh, "world_frame", &c.world_frame);
+  read(nh, "map_name", &c.map_name);
+  read(nh, "visualization_rate", &c.visualization_rate);
+  read(nh, "esdf_slice_height", &c.esdf_slice_height);
+  read(nh, "prior_map", &c.prior_map);
+  read(nh, "save_map_path", &c.save_map_path);
+
+  const std::string ns = nh.getNamespace();
+  validateAs(c.grid, ns);
+  validateAs(c.projector, ns);
+  validateAs(c.esdf, ns);
+  if (c.world_frame.empty()) throw std::invalid_argument("parameter " + nh.resolveName("world_frame") + " is empty");
+  if (c.map_name.empty()) throw std::invalid_argument("parameter " + nh.resolveName("map_name") + " is empty");
+  if (!(c.visualization_rate >= 0.0 && std::isfinite(c.visualization_rate)))
+    throw std::invalid_argument("parameter " + nh.resolveName("visualization_rate") + " must be >= 0 (0: off)");
+  if (!std::isfinite(c.esdf_slice_height))
+    throw std::invalid_argument("parameter " + nh.resolveName("esdf_slice_height") + " must be finite");
+  return c;
+}
+
+}  // namespace active_hpe::mapping

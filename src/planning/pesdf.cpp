@@ -1,0 +1,67 @@
+#include "active_hpe/planning/pesdf.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "active_hpe/planning/margin_penalty.h"
+
+namespace active_hpe::planning {
+
+void PEsdfConfig::validate() const {
+  if (!(lambda >= 0.0 && lambda <= 1.0))
+    throw std::invalid_argument("PEsdfConfig.lambda must be in [0, 1], got " + std::to_string(lambda));
+  if (!(rho > 0.0)) throw std::invalid_argument("PEsdfConfig.rho must be > 0, got " + std::to_string(rho));
+}
+
+double mergePerceptionAndDistance(double e, double d, const PEsdfConfig& config, double* d_error, double* d_distance) {
+  const double rho = config.rho;
+  // sat(d) = rho for d >= rho; rho - (rho - d)^2 / (2 rho) on [0, rho]; rho / 2 + d below 0 (C1).
+  double saturated, slope;
+  if (d >= rho) {
+    saturated = rho;
+    slope = 0.0;
+  } else if (d >= 0.0) {
+    saturated = rho - (rho - d) * (rho - d) / (2.0 * rho);
+    slope = (rho - d) / rho;
+  } else {
+    saturated = 0.5 * rho + d;
+    slope = 1.0;
+  }
+  if (d_error) *d_error = -config.lambda * rho;
+  if (d_distance) *d_distance = (1.0 - config.lambda) * slope;
+  return config.lambda * rho * (1.0 - e) + (1.0 - config.lambda) * saturated;
+}
+
+PEsdf::PEsdf(const PEsdfConfig& config) : config_(config) { config_.validate(); }
+
+void PEsdf::rebuild(const mapping::EsdfMap& esdf, const PerceptionField& field) {
+  box_ = VoxelBox{esdf.resolution(), esdf.windowOrigin(), esdf.windowCells()};
+  values_.resize(static_cast<size_t>(box_.cells.prod()));
+  for (int x = 0; x < box_.cells.x(); ++x)
+    for (int y = 0; y < box_.cells.y(); ++y)
+      for (int z = 0; z < box_.cells.z(); ++z) {
+        const double distance = esdf.cellDistance(box_.origin + Eigen::Vector3i(x, y, z));
+        const double error = field.error(box_.cellCentre(x, y, z));
+        values_[box_.index(x, y, z)] =
+            static_cast<float>(mergePerceptionAndDistance(error, distance, config_, nullptr, nullptr));
+      }
+}
+
+double PEsdf::valueWithGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  if (values_.empty() || !p.allFinite()) {
+    if (gradient) gradient->setZero();
+    return config_.rho;
+  }
+  return interpolateTrilinear(box_, p, [this](int x, int y, int z) { return values_[box_.index(x, y, z)]; }, gradient);
+}
+
+double PoseCost::valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  Eigen::Vector3d xi_gradient;
+  const double xi = pesdf_.valueWithGradient(p, &xi_gradient);
+  double dc_dxi = 0.0;
+  const double cost = marginPenalty(xi, pesdf_.config().rho, &dc_dxi);
+  if (gradient) *gradient = dc_dxi * xi_gradient;
+  return cost;
+}
+
+}  // namespace active_hpe::planning

@@ -1,0 +1,30 @@
+#pragma once
+// ROS parameters -> the planning module's Configs (one place, the voxblox way). Every key is
+// optional and keeps the Config's default; a value that makes no sense throws std::invalid_argument
+// naming it, which stops the nodelet at start.
+
+#include <ros/node_handle.h>
+
+#include <string>
+
+#include "active_hpe/planning/planner_state_machine.h"
+#include "active_hpe/planning/tracking_planner.h"
+
+namespace active_hpe::planning {
+
+struct PlannerNodeConfig {
+  std::string map_name = "local_map";  // MapRegistry name the mapping nodelet publishes under
+  std::string frame_id = "world";
+  double replan_rate = 15.0;           // Hz (the paper's)
+  double safety_check_rate = 20.0;     // Hz
+  double replan_latency = 0.05;        // s: a new trajectory starts this far ahead of now
+  double max_tracking_error = 1.0;     // m: farther from the trajectory, replan from odometry
+  double visualization_rate = 5.0;     // Hz of markers and P-ESDF slices
+  void validate() const;
+};
+
+TrackingPlannerConfig trackingPlannerConfigFromRos(const ros::NodeHandle& nh);
+PlannerStateMachineConfig plannerStateMachineConfigFromRos(const ros::NodeHandle& nh);
+PlannerNodeConfig plannerNodeConfigFromRos(const ros::NodeHandle& nh);
+
+}  // namespace active_hpe::planning

@@ -1,0 +1,209 @@
+#include "active_hpe/planning/tracking_planner.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "active_hpe/planning/esdf_distance_field.h"
+
+namespace active_hpe::planning {
+namespace {
+
+double wrapToPi(double angle) {
+  angle = std::remainder(angle, 2.0 * M_PI);
+  return angle <= -M_PI ? angle + 2.0 * M_PI : angle;
+}
+
+double elapsedMs(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+// The view angle of a fixed-view mode, from the subject's heading.
+double modeViewAngle(ViewMode mode) {
+  switch (mode) {
+    case ViewMode::kSide: return 0.5 * M_PI;
+    case ViewMode::kBack: return M_PI;
+    default: return 0.0;
+  }
+}
+
+// A 1-D spline through samples at a uniform interval, with end slopes from the samples.
+UniformBspline fitScalar(const Eigen::RowVectorXd& samples, double interval) {
+  const int n = static_cast<int>(samples.size());
+  Eigen::VectorXd start_rate(1), end_rate(1), zero = Eigen::VectorXd::Zero(1);
+  start_rate[0] = (samples[1] - samples[0]) / interval;
+  end_rate[0] = (samples[n - 1] - samples[n - 2]) / interval;
+  return UniformBspline::fit(samples, interval, start_rate, zero, end_rate, zero);
+}
+
+}  // namespace
+
+const char* toString(ViewMode mode) {
+  switch (mode) {
+    case ViewMode::kActive: return "active";
+    case ViewMode::kFront: return "front";
+    case ViewMode::kSide: return "side";
+    case ViewMode::kBack: return "back";
+  }
+  return "?";
+}
+
+std::optional<ViewMode> parseViewMode(const std::string& name) {
+  for (ViewMode mode : {ViewMode::kActive, ViewMode::kFront, ViewMode::kSide, ViewMode::kBack})
+    if (name == toString(mode)) return mode;
+  return std::nullopt;
+}
+
+void TrackingPlannerConfig::validate() const {
+  trajectory.validate();
+  viewpoints.validate();
+  field.validate();
+  pesdf.validate();
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("TrackingPlannerConfig." + what);
+  };
+  require(prediction_time >= 0.0, "prediction_time must be >= 0");
+  require(field_hold_time > 0.0, "field_hold_time must be > 0");
+  require(std::abs(baseline_elevation) < 0.5 * M_PI, "baseline_elevation must be within (-pi/2, pi/2)");
+  require(goal_search_step > 0.0, "goal_search_step must be > 0");
+  require(goal_search_steps >= 0, "goal_search_steps must be >= 0");
+  require(viewpoints.preferred_distance >= field.min_distance && viewpoints.preferred_distance <= field.max_distance,
+          "viewpoints.preferred_distance must lie in [field.min_distance, field.max_distance]");
+}
+
+TrackingPlanner::TrackingPlanner(const TrackingPlannerConfig& config)
+    : config_(config), trajectory_planner_(config.trajectory), selector_(config.viewpoints), pesdf_(config.pesdf) {
+  config_.validate();
+}
+
+void TrackingPlanner::rebuildPlanners() {
+  config_.validate();
+  trajectory_planner_ = TrajectoryPlanner(config_.trajectory);
+  selector_ = ViewpointSelector(config_.viewpoints);
+  pesdf_ = PEsdf(config_.pesdf);
+  pesdf_field_stamp_ = -1.0;
+}
+
+void TrackingPlanner::setMode(ViewMode mode) {
+  config_.mode = mode;
+  selector_.reset();
+}
+
+void TrackingPlanner::setWeights(double lambda, double lambda_p, double min_distance, double max_distance) {
+  TrackingPlannerConfig updated = config_;
+  updated.pesdf.lambda = lambda;
+  updated.trajectory.optimizer.field_weight = lambda_p;
+  updated.field.min_distance = min_distance;
+  updated.field.max_distance = max_distance;
+  updated.viewpoints.preferred_distance = 0.5 * (min_distance + max_distance);
+  updated.validate();  // throws before anything changes
+  config_ = updated;
+  rebuildPlanners();
+}
+
+std::optional<Eigen::Vector3d> TrackingPlanner::fixedViewGoal(double view_angle, const Eigen::Vector3d& subject,
+                                                              double heading, const mapping::MapSnapshot& map,
+                                                              std::string* reason) const {
+  const double distance = config_.viewpoints.preferred_distance;
+  const double elevation = config_.baseline_elevation;
+  const Eigen::Vector3d centre = subject + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height);
+  // The view angle itself, then alternately a step more to each side.
+  for (int k = 0; k <= 2 * config_.goal_search_steps; ++k) {
+    const int side = (k % 2 == 1) ? 1 : -1;
+    const double offset = side * ((k + 1) / 2) * config_.goal_search_step;
+    const double yaw = heading + view_angle + offset;
+    const Eigen::Vector3d goal =
+        centre + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(yaw), std::cos(elevation) * std::sin(yaw),
+                                            std::sin(elevation));
+    const ViewpointStatus status = selector_.check(goal, subject, map.grid, map.esdf);
+    if (status == ViewpointStatus::kValid) {
+      *reason = k == 0 ? "the fixed view" : "the fixed view is blocked: " + std::to_string(offset * 180.0 / M_PI) + " deg beside it";
+      return goal;
+    }
+  }
+  *reason = "no usable viewpoint near the fixed view";
+  return std::nullopt;
+}
+
+TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, const SubjectState& subject,
+                                   const FieldObservation* field, const mapping::MapSnapshot& map) {
+  const auto start = std::chrono::steady_clock::now();
+  TrackingPlan plan;
+  const Eigen::Vector3d predicted = subject.predict(time + config_.prediction_time);
+  const FieldCost* pose_cost = nullptr;
+  std::optional<PoseCost> active_cost;
+
+  const bool field_fresh = field && time - field->stamp <= config_.field_hold_time;
+  if (config_.mode == ViewMode::kActive && field_fresh) {
+    last_field_.emplace(field->num_azimuth, field->elevations, field->errors,
+                        predicted + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height), field->camera_bearing,
+                        config_.field);
+    plan.decision = selector_.select(*last_field_, map.grid, map.esdf);
+    if (plan.decision->chosen) {
+      plan.goal = plan.decision->chosen->position;
+      plan.goal_reason = plan.decision->reason;
+      if (field->stamp != pesdf_field_stamp_ || map.sequence != pesdf_map_sequence_) {
+        pesdf_.rebuild(map.esdf, *last_field_);
+        pesdf_field_stamp_ = field->stamp;
+        pesdf_map_sequence_ = map.sequence;
+      }
+      active_cost.emplace(pesdf_);
+      pose_cost = &*active_cost;
+    } else {
+      plan.goal = fixedViewGoal(config_.default_view_angle, predicted, subject.heading, map, &plan.goal_reason);
+      plan.goal_reason = plan.decision->reason + "; default view: " + plan.goal_reason;
+    }
+  } else {
+    const double angle = config_.mode == ViewMode::kActive ? config_.default_view_angle : modeViewAngle(config_.mode);
+    plan.goal = fixedViewGoal(angle, predicted, subject.heading, map, &plan.goal_reason);
+    if (config_.mode == ViewMode::kActive)
+      plan.goal_reason = std::string(field ? "the field is too old" : "no field yet") + "; default view: " + plan.goal_reason;
+  }
+  if (!plan.goal) {
+    plan.total_ms = elapsedMs(start);
+    return plan;
+  }
+
+  PlanningProblem problem;
+  problem.start_position = vehicle.position;
+  problem.start_velocity = vehicle.velocity;
+  problem.goal_position = *plan.goal;
+  problem.goal_velocity = Eigen::Vector3d(subject.velocity.x(), subject.velocity.y(), 0.0);
+  const EsdfDistanceField distance(map.esdf);
+  const auto front_end_start = std::chrono::steady_clock::now();
+  const AstarResult front_end = trajectory_planner_.searchFrontEnd(map.grid, problem);
+  plan.front_end_ms = elapsedMs(front_end_start);
+  const auto optimization_start = std::chrono::steady_clock::now();
+  plan.path = trajectory_planner_.optimizeFrontEndPath(map.grid, distance, front_end, pose_cost);
+  plan.optimization_ms = elapsedMs(optimization_start);
+  if (plan.path.ok()) {
+    plan.trajectory = Trajectory{0, time, *plan.path.trajectory, std::nullopt, std::nullopt};
+    addYawAndPitch(time, vehicle, subject, &*plan.trajectory);
+  }
+  plan.total_ms = elapsedMs(start);
+  return plan;
+}
+
+void TrackingPlanner::addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject,
+                                     Trajectory* trajectory) const {
+  const UniformBspline& position = trajectory->position;
+  const double interval = position.knotSpan();
+  const int samples = static_cast<int>(std::lround(position.duration() / interval)) + 1;  // one per knot
+  Eigen::RowVectorXd yaw(samples), pitch(samples);
+  double previous_yaw = vehicle.yaw;
+  for (int k = 0; k < samples; ++k) {
+    const double t = std::min(k * interval, position.duration());
+    const Eigen::Vector3d p = position.evaluate(t);
+    const Eigen::Vector3d look_at =
+        subject.predict(time + t) + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height);
+    const Eigen::Vector3d to_subject = look_at - p;
+    // Unwrapped: each sample continues from the previous one, the first from the vehicle's yaw.
+    previous_yaw += wrapToPi(std::atan2(to_subject.y(), to_subject.x()) - previous_yaw);
+    yaw[k] = previous_yaw;
+    pitch[k] = std::atan2(-to_subject.z(), to_subject.head<2>().norm());  // positive down
+  }
+  trajectory->yaw = fitScalar(yaw, interval);
+  trajectory->pitch = fitScalar(pitch, interval);
+}
+
+}  // namespace active_hpe::planning

@@ -1,0 +1,232 @@
+// QuadrotorSimNodelet: wires the quadrotor dynamics, the SO(3) controller, the gimbal and the sim clock
+// to ROS. It owns simulated time: a wall timer steps the physics and publishes /clock, so every other
+// node runs on sim time (use_sim_time) however fast this machine is.
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <nav_msgs/Odometry.h>
+#include <std_msgs/Header.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "active_hpe/HumanState.h"
+#include "active_hpe/PositionCommand.h"
+#include "active_hpe/sim/forest_world.h"
+#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/quadrotor_dynamics.h"
+#include "active_hpe/sim/sim_clock.h"
+#include "active_hpe/sim/so3_controller.h"
+#include "active_hpe/sim/world_description.h"
+#include "ros_params.h"
+#include "sim_markers.h"
+
+namespace active_hpe::sim {
+namespace {
+
+bool finite(const geometry_msgs::Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool finite(const geometry_msgs::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+geometry_msgs::Transform toTransform(const Eigen::Vector3d& t, const Eigen::Quaterniond& q) {
+  geometry_msgs::Transform m;
+  m.translation.x = t.x();
+  m.translation.y = t.y();
+  m.translation.z = t.z();
+  m.rotation.x = q.x();
+  m.rotation.y = q.y();
+  m.rotation.z = q.z();
+  m.rotation.w = q.w();
+  return m;
+}
+
+}  // namespace
+
+class QuadrotorSimNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle nh = getNodeHandle();
+    ros::NodeHandle pnh = getPrivateNodeHandle();
+    try {
+      settings_ = loadSimNodeSettings(pnh);
+      if (!settings_.world_file.empty()) world_ = readWorldDescription(settings_.world_file);
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+    forest_ = world_.forest();
+    dynamics_ = std::make_unique<QuadrotorDynamics>(settings_.quadrotor);
+    controller_ = std::make_unique<So3Controller>(settings_.controller, settings_.quadrotor);
+    gimbal_ = PitchGimbal(settings_.gimbal);
+
+    // The explicit pose, else the world's free start, else 1 m above the origin of an empty world.
+    const Eigen::Vector4d start = settings_.initial_pose.value_or(
+        settings_.world_file.empty() ? Eigen::Vector4d(0.0, 0.0, 1.0, 0.0) : world_.drone_start);
+    QuadrotorState state;
+    state.position = start.head<3>();
+    state.orientation = Eigen::AngleAxisd(start[3], Eigen::Vector3d::UnitZ());
+    state.rotor_rpm = Eigen::Vector4d::Constant(settings_.quadrotor.hoverRpm());
+    dynamics_->setState(state);
+    // Until a command arrives: hover where it starts.
+    reference_.position = state.position;
+    reference_.yaw = start[3];
+
+    // Latched: a node that starts while sim time is held (lockstep) still learns the time.
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10, /*latch=*/true);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("sim/odom", 10);
+    marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 2);
+    world_marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/world_markers", 1, /*latch=*/true);
+    world_marker_pub_.publish(worldMarkers(world_, settings_.world_frame));
+    command_sub_ = nh.subscribe("sim/position_cmd", 10, &QuadrotorSimNodelet::onCommand, this,
+                                ros::TransportHints().tcpNoDelay());
+    human_sub_ = nh.subscribe("human/state", 10, &QuadrotorSimNodelet::onHuman, this);
+    ack_sub_ = nh.subscribe("sim/frame_ack", 10, &QuadrotorSimNodelet::onFrameAck, this,
+                            ros::TransportHints().tcpNoDelay());
+
+    clock_ = std::make_unique<SimClock>(settings_.clock, ros::WallTime::now().toSec());
+    odom_every_ = std::max<int64_t>(1, std::llround(1.0 / (settings_.odom_rate * settings_.clock.step)));
+    markers_every_ = std::max<int64_t>(1, std::llround(1.0 / (settings_.marker_rate * settings_.clock.step)));
+    // Wall time, not sim time: this timer is what makes sim time advance.
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0 / settings_.tick_rate), &QuadrotorSimNodelet::onTick, this);
+    NODELET_INFO("quadrotor sim: world '%s' (%zu trunks), start (%.2f, %.2f, %.2f), real-time factor %.2f%s",
+                 world_.world.c_str(), world_.trunks.size(), start[0], start[1], start[2],
+                 settings_.clock.real_time_factor, settings_.clock.lockstep ? ", lockstep" : "");
+  }
+
+  void onCommand(const active_hpe::PositionCommand::ConstPtr& msg) {
+    if (!finite(msg->position) || !finite(msg->velocity) || !finite(msg->acceleration) || !std::isfinite(msg->yaw) ||
+        !std::isfinite(msg->yaw_dot)) {
+      NODELET_WARN_THROTTLE(1.0, "dropping a PositionCommand with a non-finite field");
+      return;
+    }
+    reference_.position = Eigen::Vector3d(msg->position.x, msg->position.y, msg->position.z);
+    reference_.velocity = Eigen::Vector3d(msg->velocity.x, msg->velocity.y, msg->velocity.z);
+    reference_.acceleration = Eigen::Vector3d(msg->acceleration.x, msg->acceleration.y, msg->acceleration.z);
+    reference_.yaw = msg->yaw;
+    reference_.yaw_rate = msg->yaw_dot;
+    // NaN means: keep the subject centred.
+    commanded_pitch_ = std::isfinite(msg->gimbal_pitch) ? std::optional<double>(msg->gimbal_pitch) : std::nullopt;
+  }
+
+  void onHuman(const active_hpe::HumanState::ConstPtr& msg) {
+    if (!finite(msg->root.position)) {
+      NODELET_WARN_THROTTLE(1.0, "dropping a HumanState with a non-finite root position");
+      return;
+    }
+    subject_ = Eigen::Vector3d(msg->root.position.x, msg->root.position.y,
+                               msg->root.position.z + settings_.subject_target_height);
+  }
+
+  void onFrameAck(const std_msgs::Header::ConstPtr& msg) { clock_->acknowledge(msg->stamp.toSec()); }
+
+  void onTick(const ros::WallTimerEvent&) {
+    const int due = clock_->stepsDue(ros::WallTime::now().toSec());
+    if (due == 0) return;
+    const double dt = settings_.clock.step;
+    bool publish_markers = false;
+    for (int i = 0; i < due; ++i) {
+      const QuadrotorState& state = dynamics_->state();
+      dynamics_->setRotorCommand(dynamics_->mix(controller_->compute(state, reference_)));
+      gimbal_.step(gimbalTarget(state), dt);
+      dynamics_->step(dt);
+      clock_->advance(1);
+      // Odometry at its exact sim-time rate, even when one tick takes many steps.
+      if (clock_->steps() % odom_every_ == 0) publishState(ros::Time(clock_->time()));
+      publish_markers |= clock_->steps() % markers_every_ == 0;
+    }
+    if (clock_->timeouts() > reported_timeouts_) {
+      reported_timeouts_ = clock_->timeouts();
+      NODELET_WARN_THROTTLE(5.0, "lockstep: %ld camera frames went unacknowledged on sim/frame_ack within %.1f s",
+                            static_cast<long>(reported_timeouts_), settings_.clock.ack_timeout);
+    }
+    const ros::Time now(clock_->time());
+    // Held for a camera frame: tf must already reach the frame's time, or the camera cannot render it.
+    if (clock_->atFrameBoundary() && clock_->steps() % odom_every_ != 0) publishState(now);
+    rosgraph_msgs::Clock clock;
+    clock.clock = now;
+    clock_pub_.publish(clock);
+    if (publish_markers) publishMarkers(now);
+  }
+
+  double gimbalTarget(const QuadrotorState& state) const {
+    if (commanded_pitch_) return *commanded_pitch_;
+    if (!subject_) return gimbal_.pitch();
+    const Eigen::Vector3d camera = state.position + state.orientation * settings_.gimbal.mount_offset;
+    return pitchToward(camera, *subject_);
+  }
+
+  void publishState(const ros::Time& now) {
+    const QuadrotorState& s = dynamics_->state();
+    nav_msgs::Odometry odom;
+    odom.header.stamp = now;
+    odom.header.frame_id = settings_.world_frame;
+    odom.child_frame_id = settings_.body_frame;
+    odom.pose.pose.position.x = s.position.x();
+    odom.pose.pose.position.y = s.position.y();
+    odom.pose.pose.position.z = s.position.z();
+    odom.pose.pose.orientation.x = s.orientation.x();
+    odom.pose.pose.orientation.y = s.orientation.y();
+    odom.pose.pose.orientation.z = s.orientation.z();
+    odom.pose.pose.orientation.w = s.orientation.w();
+    // Linear velocity in WORLD axes (as the Fast-Planner / EGO-Planner simulators publish and their
+    // planners read it); angular velocity in body axes.
+    odom.twist.twist.linear.x = s.velocity.x();
+    odom.twist.twist.linear.y = s.velocity.y();
+    odom.twist.twist.linear.z = s.velocity.z();
+    odom.twist.twist.angular.x = s.angular_velocity.x();
+    odom.twist.twist.angular.y = s.angular_velocity.y();
+    odom.twist.twist.angular.z = s.angular_velocity.z();
+    odom_pub_.publish(odom);
+
+    geometry_msgs::TransformStamped body;
+    body.header = odom.header;
+    body.child_frame_id = settings_.body_frame;
+    body.transform = toTransform(s.position, s.orientation);
+    geometry_msgs::TransformStamped camera;
+    camera.header.stamp = now;
+    camera.header.frame_id = settings_.body_frame;
+    camera.child_frame_id = settings_.camera_frame;
+    const Eigen::Isometry3d T_body_camera = gimbal_.cameraInBody(s.orientation);
+    camera.transform = toTransform(T_body_camera.translation(), Eigen::Quaterniond(T_body_camera.linear()));
+    tf_broadcaster_.sendTransform({body, camera});
+
+    if (forest_.distanceToObstacles(s.position) < settings_.collision_radius) {
+      NODELET_WARN_THROTTLE(1.0, "the drone hits an obstacle at (%.2f, %.2f, %.2f)", s.position.x(), s.position.y(),
+                            s.position.z());
+    }
+  }
+
+  void publishMarkers(const ros::Time& now) {
+    visualization_msgs::MarkerArray markers =
+        droneMarkers(settings_.body_frame, settings_.quadrotor.arm_length, now);
+    markers.markers.push_back(frustumMarker(settings_.camera, settings_.frustum_depth, settings_.camera_frame, now));
+    marker_pub_.publish(markers);
+  }
+
+  SimNodeSettings settings_;
+  WorldDescription world_;
+  ForestWorld forest_{std::vector<Trunk>{}};
+  std::unique_ptr<QuadrotorDynamics> dynamics_;
+  std::unique_ptr<So3Controller> controller_;
+  PitchGimbal gimbal_;
+  std::unique_ptr<SimClock> clock_;
+  FlatOutput reference_;
+  std::optional<double> commanded_pitch_;
+  std::optional<Eigen::Vector3d> subject_;
+  int64_t odom_every_ = 1, markers_every_ = 1;
+  int64_t reported_timeouts_ = 0;
+
+  ros::Publisher clock_pub_, odom_pub_, marker_pub_, world_marker_pub_;
+  ros::Subscriber command_sub_, human_sub_, ack_sub_;
+  ros::WallTimer timer_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+};
+
+}  // namespace active_hpe::sim
+
+PLUGINLIB_EXPORT_CLASS(active_hpe::sim::QuadrotorSimNodelet, nodelet::Nodelet)

@@ -1,0 +1,150 @@
+#include "ros_params.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace active_hpe::sim {
+namespace {
+
+// Typed reads that name the parameter when its type is wrong (getParam would silently keep the default).
+class ParamReader {
+ public:
+  explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
+
+  template <typename T>
+  void read(const std::string& name, T& value) const {
+    if (!nh_.hasParam(name)) return;
+    if (!nh_.getParam(name, value)) fail(name, "has the wrong type");
+  }
+
+  void read(const std::string& name, double& value) const {
+    if (!nh_.hasParam(name)) return;
+    // Accept integers for doubles (YAML `1` is an int).
+    int as_int = 0;
+    if (nh_.getParam(name, value)) return;
+    if (nh_.getParam(name, as_int)) {
+      value = as_int;
+      return;
+    }
+    fail(name, "must be a number");
+  }
+
+  void readVector(const std::string& name, Eigen::Ref<Eigen::VectorXd> value) const {
+    if (!nh_.hasParam(name)) return;
+    std::vector<double> list;
+    if (!nh_.getParam(name, list) || list.size() != static_cast<size_t>(value.size())) {
+      fail(name, "must be a list of " + std::to_string(value.size()) + " numbers");
+    }
+    for (size_t i = 0; i < list.size(); ++i) value[i] = list[i];
+  }
+
+  [[noreturn]] void fail(const std::string& name, const std::string& what) const {
+    throw std::invalid_argument("parameter " + nh_.resolveName(name) + " " + what);
+  }
+
+  // Runs a Config's validate() and names the parameter group in its error.
+  template <typename Config>
+  void validate(const Config& config, const std::string& group) const {
+    try {
+      config.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("parameters " + nh_.resolveName(group) + ": " + e.what());
+    }
+  }
+
+ private:
+  const ros::NodeHandle& nh_;
+};
+
+}  // namespace
+
+void SimNodeSettings::validate() const {
+  auto positive = [](double value, const std::string& name) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw std::invalid_argument("SimNodeSettings." + name + " must be > 0, got " + std::to_string(value));
+    }
+  };
+  positive(tick_rate, "tick_rate");
+  positive(odom_rate, "odom_rate");
+  positive(marker_rate, "marker_rate");
+  positive(frustum_depth, "frustum_depth");
+  positive(collision_radius, "collision_radius");
+  if (!std::isfinite(subject_target_height)) throw std::invalid_argument("SimNodeSettings.subject_target_height must be finite");
+  if (initial_pose && !initial_pose->allFinite()) throw std::invalid_argument("SimNodeSettings.initial_pose must be finite");
+}
+
+SimNodeSettings loadSimNodeSettings(const ros::NodeHandle& nh) {
+  const ParamReader p(nh);
+  SimNodeSettings s;
+
+  QuadrotorParams& q = s.quadrotor;
+  p.read("quadrotor/mass", q.mass);
+  p.readVector("quadrotor/inertia_diagonal", q.inertia_diagonal);
+  p.read("quadrotor/arm_length", q.arm_length);
+  p.read("quadrotor/thrust_coefficient", q.thrust_coefficient);
+  p.read("quadrotor/moment_coefficient", q.moment_coefficient);
+  p.read("quadrotor/motor_time_constant", q.motor_time_constant);
+  p.read("quadrotor/min_rpm", q.min_rpm);
+  p.read("quadrotor/max_rpm", q.max_rpm);
+  p.read("quadrotor/drag_coefficient", q.drag_coefficient);
+  p.read("quadrotor/gravity", q.gravity);
+  p.validate(q, "quadrotor");
+
+  So3ControllerConfig& c = s.controller;
+  p.readVector("controller/position_gain", c.position_gain);
+  p.readVector("controller/velocity_gain", c.velocity_gain);
+  p.readVector("controller/attitude_gain", c.attitude_gain);
+  p.readVector("controller/angular_rate_gain", c.angular_rate_gain);
+  p.read("controller/max_tilt", c.max_tilt);
+  p.read("controller/max_acceleration", c.max_acceleration);
+  p.validate(c, "controller");
+
+  GimbalConfig& g = s.gimbal;
+  p.read("gimbal/max_rate", g.max_rate);
+  p.read("gimbal/min_pitch", g.min_pitch);
+  p.read("gimbal/max_pitch", g.max_pitch);
+  p.readVector("gimbal/mount_offset", g.mount_offset);
+  p.validate(g, "gimbal");
+
+  SimClockConfig& k = s.clock;
+  p.read("clock/step", k.step);
+  p.read("clock/real_time_factor", k.real_time_factor);
+  p.read("clock/max_steps_per_tick", k.max_steps_per_tick);
+  p.read("clock/lockstep", k.lockstep);
+  double camera_rate = 1.0 / k.frame_period;
+  p.read("clock/camera_rate", camera_rate);
+  if (!(camera_rate > 0.0)) p.fail("clock/camera_rate", "must be > 0");
+  k.frame_period = 1.0 / camera_rate;
+  p.read("clock/ack_timeout", k.ack_timeout);
+  p.validate(k, "clock");
+
+  PinholeCamera& cam = s.camera;
+  p.read("camera/width", cam.width);
+  p.read("camera/height", cam.height);
+  p.read("camera/fx", cam.fx);
+  p.read("camera/fy", cam.fy);
+  p.read("camera/cx", cam.cx);
+  p.read("camera/cy", cam.cy);
+  p.validate(cam, "camera");
+
+  p.read("tick_rate", s.tick_rate);
+  p.read("odom_rate", s.odom_rate);
+  p.read("marker_rate", s.marker_rate);
+  p.read("frustum_depth", s.frustum_depth);
+  p.read("world_file", s.world_file);
+  if (nh.hasParam("initial_pose")) {
+    Eigen::Vector4d pose;
+    p.readVector("initial_pose", pose);
+    s.initial_pose = pose;
+  }
+  p.read("subject_target_height", s.subject_target_height);
+  p.read("collision_radius", s.collision_radius);
+  p.read("world_frame", s.world_frame);
+  p.read("body_frame", s.body_frame);
+  p.read("camera_frame", s.camera_frame);
+  p.validate(s, "");
+  return s;
+}
+
+}  // namespace active_hpe::sim

@@ -1,0 +1,40 @@
+#pragma once
+// ROS parameters of QuadrotorSimNodelet -> the library Configs. Every bad or ill-typed parameter
+// throws std::invalid_argument naming it (the nodelet reports it with NODELET_FATAL and stops).
+
+#include <ros/node_handle.h>
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "active_hpe/common/pinhole_camera.h"
+#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/quadrotor_dynamics.h"
+#include "active_hpe/sim/sim_clock.h"
+#include "active_hpe/sim/so3_controller.h"
+
+namespace active_hpe::sim {
+
+struct SimNodeSettings {
+  QuadrotorParams quadrotor;
+  So3ControllerConfig controller;
+  GimbalConfig gimbal;
+  SimClockConfig clock;
+  PinholeCamera camera;                 // for the rviz frustum (the renderer has its own copy of it)
+  double tick_rate = 500.0;             // wall Hz of the loop that steps the physics and publishes /clock
+  double odom_rate = 100.0;             // sim Hz of odometry and tf
+  double marker_rate = 10.0;            // sim Hz of the drone and frustum markers
+  double frustum_depth = 2.0;           // m
+  std::string world_file;               // world description YAML; empty: an empty world
+  std::optional<Eigen::Vector4d> initial_pose;  // x, y, z, yaw; unset: the world's drone_start
+  double subject_target_height = 1.0;   // m above the person's root the gimbal centres
+  double collision_radius = 0.25;       // m: closer to an obstacle is reported as a collision
+  std::string world_frame = "world", body_frame = "base_link", camera_frame = "camera";
+
+  void validate() const;
+};
+
+SimNodeSettings loadSimNodeSettings(const ros::NodeHandle& private_nh);
+
+}  // namespace active_hpe::sim

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "active_hpe/planning/esdf_distance_field.h"
+#include "active_hpe/planning/tracking_planner.h"
+
+using namespace active_hpe::planning;
+using active_hpe::mapping::EsdfMap;
+using active_hpe::mapping::MapSnapshot;
+using active_hpe::mapping::OccupancyGrid;
+using active_hpe::mapping::OccupancyGridConfig;
+
+namespace {
+
+const std::vector<double> kElevations{0.0, 20.0 * M_PI / 180.0, 40.0 * M_PI / 180.0};
+
+// A 14 x 14 x 4 m window at 0.2 m around the subject at the origin, with one trunk at (-3, -3).
+MapSnapshot makeMap() {
+  OccupancyGridConfig config;
+  config.resolution = 0.2;
+  config.window_size = Eigen::Vector3d(14.0, 14.0, 4.0);
+  MapSnapshot map{OccupancyGrid(config), EsdfMap(), 0.0, 1};
+  map.grid.moveWindowTo(Eigen::Vector3d(0.0, 0.0, 1.8));
+  for (double z = 0.1; z < 3.6; z += 0.2)
+    for (double dx = -0.2; dx <= 0.2; dx += 0.2)
+      for (double dy = -0.2; dy <= 0.2; dy += 0.2) map.grid.setOccupied(Eigen::Vector3d(-3.0 + dx, -3.0 + dy, z));
+  map.esdf.update(map.grid);
+  return map;
+}
+
+// Good views only around world azimuth 90 deg (+y) for a camera at bearing 0.
+FieldObservation goodAtPlus90(double stamp) {
+  FieldObservation field;
+  field.num_azimuth = 24;
+  field.elevations = kElevations;
+  field.errors.resize(24 * 3);
+  for (int e = 0; e < 3; ++e)
+    for (int a = 0; a < 24; ++a) {
+      const double from_good = std::remainder(a * 15.0 - 90.0, 360.0);
+      // Row 1 (20 deg) slightly better than the others.
+      field.errors[e * 24 + a] = static_cast<float>((e == 1 ? 0.05 : 0.1) + 0.8 * std::min(1.0, std::abs(from_good) / 120.0));
+    }
+  field.camera_bearing = 0.0;
+  field.stamp = stamp;
+  return field;
+}
+
+double yawAtEnd(const Trajectory& trajectory) { return trajectory.yaw->evaluate(trajectory.yaw->duration())[0]; }
+
+}  // namespace
+
+TEST(TrackingPlanner, ParsesModes) {
+  EXPECT_EQ(parseViewMode("side"), ViewMode::kSide);
+  EXPECT_FALSE(parseViewMode("sideways"));
+  EXPECT_STREQ(toString(ViewMode::kBack), "back");
+}
+
+TEST(TrackingPlanner, FixedViewModesHoldTheirAngleFromTheHeading) {
+  const MapSnapshot map = makeMap();
+  SubjectState subject;
+  subject.heading = 0.5;  // facing 28.6 deg
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(4.0, 1.0, 1.5);
+  for (auto [mode, angle] : {std::pair{ViewMode::kFront, 0.0}, {ViewMode::kSide, 0.5 * M_PI}, {ViewMode::kBack, M_PI}}) {
+    TrackingPlannerConfig config;
+    config.mode = mode;
+    TrackingPlanner planner(config);
+    const TrackingPlan plan = planner.plan(10.0, vehicle, subject, nullptr, map);
+    ASSERT_TRUE(plan.ok()) << toString(mode) << ": " << toString(plan.path.status) << " " << plan.goal_reason;
+    ASSERT_TRUE(plan.goal);
+    const Eigen::Vector3d end = plan.trajectory->position.evaluate(plan.trajectory->position.duration());
+    const double view_yaw = std::atan2(end.y(), end.x());
+    EXPECT_NEAR(std::remainder(view_yaw - (subject.heading + angle), 2 * M_PI), 0.0, 0.1) << toString(mode);
+    EXPECT_NEAR(end.head<2>().norm(), config.viewpoints.preferred_distance * std::cos(config.baseline_elevation), 0.3);
+    // At the end the drone looks at the subject.
+    EXPECT_NEAR(std::remainder(yawAtEnd(*plan.trajectory) - (view_yaw + M_PI), 2 * M_PI), 0.0, 0.1) << toString(mode);
+    EXPECT_EQ(plan.trajectory->start_time, 10.0);
+  }
+}
+
+TEST(TrackingPlanner, ActiveModeFliesToTheBestViewOfTheField) {
+  const MapSnapshot map = makeMap();
+  TrackingPlanner planner;
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(4.0, 0.0, 1.5);  // where the image was taken (bearing 0)
+  const FieldObservation field = goodAtPlus90(10.0);
+  const TrackingPlan plan = planner.plan(10.1, vehicle, SubjectState{}, &field, map);
+  ASSERT_TRUE(plan.ok()) << plan.goal_reason;
+  ASSERT_TRUE(plan.decision && plan.decision->chosen);
+  const Eigen::Vector3d goal = *plan.goal;
+  EXPECT_NEAR(std::atan2(goal.y(), goal.x()), 0.5 * M_PI, 1e-6);
+  EXPECT_FALSE(planner.pesdf().empty());
+  // The pitch points the camera down at the torso from above it.
+  const double pitch = plan.trajectory->pitch->evaluate(plan.trajectory->pitch->duration())[0];
+  EXPECT_GT(pitch, 0.0);
+}
+
+TEST(TrackingPlanner, AnOldFieldFallsBackToTheDefaultView) {
+  const MapSnapshot map = makeMap();
+  TrackingPlannerConfig config;
+  config.field_hold_time = 1.0;
+  TrackingPlanner planner(config);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(4.0, 0.0, 1.5);
+  const FieldObservation field = goodAtPlus90(10.0);
+  const TrackingPlan plan = planner.plan(12.0, vehicle, SubjectState{}, &field, map);
+  ASSERT_TRUE(plan.ok());
+  EXPECT_FALSE(plan.decision);
+  EXPECT_NE(plan.goal_reason.find("too old"), std::string::npos);
+  EXPECT_NEAR(std::atan2(plan.goal->y(), plan.goal->x()), 0.0, 1e-6);  // front (heading 0)
+}
+
+TEST(TrackingPlanner, JposeGuidesThePathThroughBetterViewsWithoutLosingClearance) {
+  const MapSnapshot map = makeMap();
+  const FieldObservation observation = goodAtPlus90(0.0);
+  const PerceptionField field(24, kElevations, observation.errors, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  PEsdf pesdf;
+  pesdf.rebuild(map.esdf, field);
+  const PoseCost pose_cost(pesdf);
+
+  TrajectoryPlannerConfig config;
+  config.optimizer.field_weight = 5.0;
+  TrajectoryPlanner planner(config);
+  PlanningProblem problem;
+  problem.start_position = Eigen::Vector3d(4.0, -1.0, 1.5);
+  problem.goal_position = Eigen::Vector3d(-4.0, 1.0, 1.5);  // across to the far side, past poor and good views
+  const EsdfDistanceField distance(map.esdf);
+  const PlanResult without = planner.plan(map.grid, distance, problem, nullptr);
+  const PlanResult with = planner.plan(map.grid, distance, problem, &pose_cost);
+  ASSERT_TRUE(without.ok()) << toString(without.status) << " " << toString(without.optimization_status);
+  ASSERT_TRUE(with.ok()) << toString(with.status) << " " << toString(with.optimization_status);
+
+  auto mean_error = [&](const UniformBspline& spline) {
+    double sum = 0.0;
+    int n = 0;
+    for (double t = 0.0; t <= spline.duration(); t += 0.05, ++n) sum += field.error(spline.evaluate(t));
+    return sum / n;
+  };
+  EXPECT_LT(mean_error(*with.trajectory), mean_error(*without.trajectory) - 0.02);
+  EXPECT_GE(with.min_clearance, config.optimizer.min_clearance);
+}
+
+// Closed loop without a vehicle model: replanning at 15 Hz from the executing trajectory, which
+// the vehicle follows exactly, while the subject walks at 1.2 m/s. The fixed view must keep up.
+TEST(TrackingPlanner, KeepsUpWithAWalkingSubjectInSideMode) {
+  OccupancyGridConfig grid_config;
+  grid_config.resolution = 0.2;
+  grid_config.window_size = Eigen::Vector3d(40.0, 14.0, 4.0);
+  MapSnapshot map{OccupancyGrid(grid_config), EsdfMap(), 0.0, 1};
+  map.grid.moveWindowTo(Eigen::Vector3d(10.0, 0.0, 1.8));
+  map.esdf.update(map.grid);
+
+  TrackingPlannerConfig config;
+  config.mode = ViewMode::kSide;
+  config.trajectory.max_velocity = 2.5;
+  config.prediction_time = 0.5;  // leads the view by 0.6 m at 1.2 m/s: 8 deg at 4 m
+  TrackingPlanner planner(config);
+  SubjectState subject;
+  subject.velocity = Eigen::Vector3d(1.2, 0.0, 0.0);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(0.0, 4.0, 2.0);
+  std::optional<Trajectory> executing;
+  const double dt = 1.0 / 15.0;
+  double worst_late_error = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    const double time = k * dt;
+    subject.position = Eigen::Vector3d(1.2 * time, 0.0, 0.0);
+    subject.stamp = time;
+    if (executing) {
+      const double t = time - executing->start_time;
+      vehicle.position = executing->position.evaluate(t);
+      vehicle.velocity = executing->position.evaluateDerivative(t, 1);
+    }
+    const TrackingPlan plan = planner.plan(time, vehicle, subject, nullptr, map);
+    ASSERT_TRUE(plan.ok()) << "at " << time << ": " << toString(plan.path.status);
+    executing = plan.trajectory;
+    if (time > 6.0) {
+      const Eigen::Vector3d offset = vehicle.position - subject.position;
+      const double view_error = std::remainder(std::atan2(offset.y(), offset.x()) - 0.5 * M_PI, 2 * M_PI);
+      worst_late_error = std::max(worst_late_error, std::abs(view_error));
+    }
+  }
+  EXPECT_LT(worst_late_error, 15.0 * M_PI / 180.0);
+}

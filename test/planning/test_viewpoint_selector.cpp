@@ -1,0 +1,138 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "active_hpe/mapping/esdf_map.h"
+#include "active_hpe/mapping/occupancy_grid.h"
+#include "active_hpe/planning/viewpoint_selector.h"
+
+using active_hpe::mapping::EsdfMap;
+using active_hpe::mapping::OccupancyGrid;
+using active_hpe::mapping::OccupancyGridConfig;
+using active_hpe::planning::PerceptionField;
+using active_hpe::planning::ViewpointSelector;
+using active_hpe::planning::ViewpointSelectorConfig;
+using active_hpe::planning::ViewpointStatus;
+
+namespace {
+
+const std::vector<double> kElevations{0.0, 20.0 * M_PI / 180.0, 40.0 * M_PI / 180.0};
+constexpr int kBestColumn = 6, kSecondColumn = 18;  // +90 deg and -90 deg from the camera
+
+// The subject at the origin, seen by a camera on +x (bearing 0): best view at +90 deg (+y), second
+// best at -90 deg (-y), everything else poor.
+PerceptionField field(float best = 0.1f, float second = 0.15f) {
+  std::vector<float> errors(24 * 3, 0.7f);
+  errors[kBestColumn] = best;
+  errors[kSecondColumn] = second;
+  return PerceptionField(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);  // the pelvis of a subject at the origin
+}
+
+struct World {
+  OccupancyGrid grid;
+  EsdfMap esdf;
+  World() : grid(config()) { grid.moveWindowTo(Eigen::Vector3d(0.0, 0.0, 1.5)); }
+  static OccupancyGridConfig config() {
+    OccupancyGridConfig c;
+    c.resolution = 0.1;
+    c.window_size = Eigen::Vector3d(12.0, 12.0, 4.0);
+    return c;
+  }
+  // A wall across the line of sight of the +y view, 2 m from the subject.
+  void addWall() {
+    for (double x = -1.0; x <= 1.0; x += 0.05)
+      for (double z = 0.05; z < 3.0; z += 0.05) grid.setOccupied(Eigen::Vector3d(x, 2.0, z));
+    esdf.update(grid);
+  }
+  void removeWall() {
+    for (double x = -1.0; x <= 1.0; x += 0.05)
+      for (double z = 0.05; z < 3.0; z += 0.05) grid.setFree(Eigen::Vector3d(x, 2.0, z));
+    esdf.update(grid);
+  }
+};
+
+}  // namespace
+
+TEST(ViewpointSelector, TakesTheBestViewAtThePreferredDistance) {
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  const auto decision = selector.select(field(), world.grid, world.esdf);
+  ASSERT_TRUE(decision.chosen);
+  EXPECT_EQ(decision.chosen->cell, kBestColumn);
+  EXPECT_EQ(decision.rank, 0);
+  EXPECT_NEAR(decision.chosen->position.x(), 0.0, 1e-9);
+  EXPECT_NEAR(decision.chosen->position.y(), ViewpointSelectorConfig{}.preferred_distance, 1e-9);
+  ASSERT_TRUE(decision.second_best);
+  EXPECT_EQ(decision.second_best->cell, kSecondColumn);
+}
+
+TEST(ViewpointSelector, MovesToTheSecondBestWhenAWallOccludesTheBestAndBack) {
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  ASSERT_EQ(selector.select(field(), world.grid, world.esdf).chosen->cell, kBestColumn);
+
+  world.addWall();
+  auto decision = selector.select(field(), world.grid, world.esdf);
+  ASSERT_TRUE(decision.chosen);
+  EXPECT_EQ(decision.chosen->cell, kSecondColumn);
+  EXPECT_EQ(decision.candidates.front().status, ViewpointStatus::kOccluded);
+  EXPECT_NE(decision.reason.find("occluded"), std::string::npos) << decision.reason;
+
+  world.removeWall();
+  decision = selector.select(field(), world.grid, world.esdf);
+  ASSERT_TRUE(decision.chosen);
+  // The gain (0.05) is not above the hysteresis (0.05), but a fallback returns to the best view.
+  EXPECT_EQ(decision.chosen->cell, kBestColumn) << decision.reason;
+}
+
+TEST(ViewpointSelector, HysteresisKeepsTheViewUnlessAnotherIsClearlyBetter) {
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  ASSERT_EQ(selector.select(field(0.10f, 0.15f), world.grid, world.esdf).chosen->cell, kBestColumn);
+  // The other view becomes slightly better: keep.
+  auto decision = selector.select(field(0.10f, 0.08f), world.grid, world.esdf);
+  EXPECT_EQ(decision.chosen->cell, kBestColumn) << decision.reason;
+  EXPECT_NE(decision.reason.find("hysteresis"), std::string::npos);
+  // Clearly better: switch.
+  decision = selector.select(field(0.10f, 0.02f), world.grid, world.esdf);
+  EXPECT_EQ(decision.chosen->cell, kSecondColumn) << decision.reason;
+}
+
+TEST(ViewpointSelector, TheChoiceIsKeptInWorldTermsWhenTheCameraMoves) {
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  const auto first = selector.select(field(0.10f, 0.12f), world.grid, world.esdf);
+  ASSERT_EQ(first.chosen->cell, kBestColumn);  // world +y
+  // The camera moved a quarter turn counter-clockwise (bearing 90 deg): world +y is now column 0.
+  std::vector<float> errors(24 * 3, 0.7f);
+  errors[0] = 0.10f;   // world +y
+  errors[12] = 0.09f;  // world -y, slightly better
+  const PerceptionField turned(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), M_PI / 2);
+  const auto second = selector.select(turned, world.grid, world.esdf);
+  EXPECT_EQ(second.chosen->cell, 0) << second.reason;
+  EXPECT_NEAR(second.chosen->position.y(), first.chosen->position.y(), 1e-9);
+}
+
+TEST(ViewpointSelector, RejectsViewpointsInCollisionOrOutOfReach) {
+  World world;
+  for (double x = -0.3; x <= 0.3; x += 0.05)
+    for (double z = 0.05; z < 3.0; z += 0.05)
+      world.grid.setOccupied(Eigen::Vector3d(x, 4.0, z));  // a trunk exactly at the best viewpoint
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  const auto decision = selector.select(field(), world.grid, world.esdf);
+  EXPECT_EQ(decision.candidates.front().status, ViewpointStatus::kInCollision);
+  EXPECT_EQ(decision.chosen->cell, kSecondColumn);
+
+  ViewpointSelectorConfig far;
+  far.preferred_distance = 20.0;  // outside the map window
+  ViewpointSelector far_selector(far);
+  const auto none = far_selector.select(field(), world.grid, world.esdf);
+  EXPECT_FALSE(none.chosen);
+  EXPECT_EQ(none.candidates.front().status, ViewpointStatus::kUnreachable);
+  EXPECT_NE(none.reason.find("no valid viewpoint"), std::string::npos);
+}

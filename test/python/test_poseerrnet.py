@@ -1,0 +1,184 @@
+import os
+
+import numpy as np
+import pytest
+import torch
+
+from active_hpe.hemisphere import HemisphereGrid
+from active_hpe.keypoints import NECK, NUM_KEYPOINTS
+from active_hpe.normalization import NormalizationStatus, normalize
+from active_hpe.poseerrnet import PoseErrNetRuntime
+from active_hpe.poseerrnet.evaluation import evaluate
+from active_hpe.poseerrnet.export import export_onnx
+from active_hpe.poseerrnet.features import NUM_FEATURES, skeleton_features
+from active_hpe.poseerrnet.model import ModelConfig, PoseErrNet
+from active_hpe.poseerrnet.samples import Samples, build_samples, split_pose_ids
+from active_hpe.poseerrnet.synthetic import synthetic_pose_set
+from active_hpe.poseerrnet.training import TrainConfig, mean_loss, predict, train
+
+SHIPPED_MODEL = os.path.join(os.path.dirname(__file__), "..", "..", "models", "poseerrnet.onnx")
+GRID = HemisphereGrid(num_azimuth=12, elevations_deg=(0.0, 30.0))
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    """A tiny synthetic set split by pose, and a net trained on it for a few epochs."""
+    torch.set_num_threads(1)
+    pose_set = synthetic_pose_set(GRID, num_poses=40, seed=3)
+    splits = split_pose_ids(pose_set.pose_id, fractions=(0.7, 0.3, 0.0), seed=0)
+    samples = {name: build_samples(pose_set.subset(ids)) for name, ids in splits.items() if len(ids)}
+    result = train(samples["train"], samples["val"], GRID.shape,
+                   config=TrainConfig(max_epochs=12, patience=12, batch_size=64, learning_rate=3e-3))
+    return pose_set, samples, result
+
+
+def test_split_is_by_pose_and_deterministic():
+    ids = np.arange(100, 200)
+    splits = split_pose_ids(ids, seed=5)
+    assert [len(splits[k]) for k in ("train", "val", "test")] == [80, 10, 10]
+    assert set(np.concatenate(list(splits.values()))) == set(ids)
+    assert not set(splits["train"]) & set(splits["val"]) and not set(splits["val"]) & set(splits["test"])
+    assert all(np.array_equal(splits[k], split_pose_ids(ids, seed=5)[k]) for k in splits)
+    with pytest.raises(ValueError):
+        split_pose_ids(ids, fractions=(0.5, 0.2, 0.2))
+
+
+def test_samples_pair_each_view_with_its_camera_relative_map():
+    pose_set = synthetic_pose_set(GRID, num_poses=2, seed=1)
+    samples = build_samples(pose_set)
+    assert len(samples) == 2 * 12 * 2 and samples.features.shape == (48, NUM_FEATURES)
+    for i in (0, 7, 30):
+        p = int(np.flatnonzero(pose_set.pose_id == samples.pose_id[i])[0])
+        a0, e0 = samples.view[i]
+        # Column k of the target is absolute column a0 + k: column 0 is the input camera's own view.
+        np.testing.assert_array_equal(samples.targets[i, 0], pose_set.errors[p, a0])
+        np.testing.assert_array_equal(samples.targets[i, 3], pose_set.errors[p, (a0 + 3) % 12])
+        expected, _ = skeleton_features(pose_set.keypoints[p, a0, e0], pose_set.confidence[p, a0, e0],
+                                        GRID.elevations[e0])
+        np.testing.assert_array_equal(samples.features[i], expected)
+
+
+def test_unnormalisable_views_give_no_sample():
+    pose_set = synthetic_pose_set(GRID, num_poses=1, seed=2)
+    pose_set.confidence[0, 4, 1, NECK] = 0.0
+    samples = build_samples(pose_set)
+    assert len(samples) == 12 * 2 - 1
+    assert (4, 1) not in {tuple(v) for v in samples.view}
+
+
+def test_features_zero_missing_keypoints_and_end_with_the_elevation():
+    pose_set = synthetic_pose_set(GRID, num_poses=1, seed=4)
+    xy, conf = pose_set.keypoints[0, 0, 0].copy(), pose_set.confidence[0, 0, 0].copy()
+    xy[2] = np.nan
+    features, status = skeleton_features(xy, conf, 0.35)
+    assert status is NormalizationStatus.OK and features.dtype == np.float32
+    assert features[4] == 0 and features[5] == 0 and features[2 * NUM_KEYPOINTS + 2] == 0
+    assert features[-1] == pytest.approx(0.35)
+    normalized, _ = normalize(xy, conf)
+    np.testing.assert_allclose(features[:2], normalized[0], rtol=1e-6)
+
+
+def test_model_has_4_encoder_and_4_decoder_layers():
+    model = PoseErrNet((24, 3))
+    linear = lambda seq: [m for m in seq if isinstance(m, torch.nn.Linear)]
+    assert len(linear(model.encoder)) == 4 and len(linear(model.decoder)) == 4
+    out = model(torch.zeros(5, NUM_FEATURES))
+    assert out.shape == (5, 24, 3) and torch.all((out > 0) & (out < 1))
+    with pytest.raises(ValueError, match="encoder_widths"):
+        ModelConfig(encoder_widths=(8, 8)).validate()
+    with pytest.raises(ValueError, match="patience"):
+        TrainConfig(patience=0).validate()
+
+
+def test_training_beats_the_mean_map_baseline_on_its_validation_split(tiny):
+    _, samples, result = tiny
+    val = samples["val"]
+    baseline = float(np.mean((result.mean_map[None] - val.targets) ** 2))
+    assert mean_loss(result.model, val) < 0.7 * baseline
+    assert result.val_loss[result.best_epoch] == min(result.val_loss)
+    assert result.train_loss[-1] < result.train_loss[0]
+
+
+def test_onnx_export_matches_torch(tiny, tmp_path):
+    _, samples, result = tiny
+    path = tmp_path / "tiny.onnx"
+    export_onnx(result.model, GRID, path, metadata={"trained_on": "synthetic"})
+    runtime = PoseErrNetRuntime(path)
+    assert runtime.grid == GRID and runtime.metadata["trained_on"] == "synthetic"
+    features = samples["val"].features
+    np.testing.assert_allclose(runtime.predict_features(features), predict(result.model, features), atol=1e-5, rtol=0)
+    rng = np.random.default_rng(0)
+    wild = rng.normal(0.0, 2.0, size=(64, NUM_FEATURES)).astype(np.float32)
+    np.testing.assert_allclose(runtime.predict_features(wild), predict(result.model, wild), atol=1e-5, rtol=0)
+
+
+def test_runtime_predict_and_its_statuses(tiny, tmp_path):
+    pose_set, _, result = tiny
+    path = tmp_path / "tiny.onnx"
+    export_onnx(result.model, GRID, path)
+    runtime = PoseErrNetRuntime(path)
+    xy, conf = pose_set.keypoints[0, 5, 1], pose_set.confidence[0, 5, 1]
+    errors, status = runtime.predict(xy, conf, GRID.elevations[1])
+    assert status is NormalizationStatus.OK and errors.shape == GRID.shape and errors.dtype == np.float32
+    features, _ = skeleton_features(xy, conf, GRID.elevations[1])
+    np.testing.assert_allclose(errors, predict(result.model, features[None])[0], atol=1e-5)
+    no_neck = conf.copy()
+    no_neck[NECK] = 0.0
+    assert runtime.predict(xy, no_neck, 0.0) == (None, NormalizationStatus.MISSING_NECK)
+    with pytest.raises(ValueError):
+        runtime.predict(xy, conf, float("nan"))
+    with pytest.raises(ValueError):
+        runtime.predict(xy[:5], conf, 0.0)
+
+
+def test_quality_metrics_on_a_hand_made_case():
+    grid = HemisphereGrid(num_azimuth=4, elevations_deg=(0.0, 30.0))
+    true = np.array([[[0.1, 0.5], [0.3, 0.3], [0.9, 0.8], [0.4, 0.2]],
+                     [[0.5, 0.5], [0.11, 0.6], [0.7, 0.1], [0.2, 0.3]]], dtype=np.float32)
+    samples = Samples(features=np.zeros((2, NUM_FEATURES), np.float32), targets=true,
+                      pose_id=np.array([7, 8]), view=np.array([[1, 0], [3, 1]]))
+    predicted = true.copy()
+    predicted[0, 3, 1] = 0.0      # sample 0: predicts the view (3, 1) (true 0.2) instead of (0, 0) (true 0.1)
+    predicted[1, 1, 0] = 0.05     # sample 1: predicts (1, 0), true 0.11, within 0.02 of the best 0.1
+    mean_map = np.full(grid.shape, 0.5)
+    mean_map[2, 0] = 0.0
+    quality = evaluate(predicted, samples, mean_map)
+    assert quality.num_samples == 2 and quality.num_poses == 2
+    assert quality.best_view_hit_rate == pytest.approx(0.5)
+    assert quality.predicted_best_error == pytest.approx((0.2 + 0.11) / 2)
+    assert quality.oracle_error == pytest.approx((0.1 + 0.1) / 2)
+    # Front = absolute column 0 at elevation row 0 = relative column -a0 mod 4: (3, 0) and (1, 0).
+    assert quality.front_view_error == pytest.approx((0.4 + 0.11) / 2)
+    assert quality.current_view_error == pytest.approx((0.1 + 0.5) / 2)     # relative (0, e0)
+    assert quality.mean_map_best_error == pytest.approx((0.9 + 0.7) / 2)     # the mean map's best is (2, 0)
+    assert 0.9 < quality.correlation < 1.0
+    assert quality.mse == pytest.approx(((0.2 ** 2) + (0.06 ** 2)) / 16)
+
+
+def test_the_shipped_model_gives_a_finite_map_for_a_test_skeleton():
+    runtime = PoseErrNetRuntime(SHIPPED_MODEL)
+    assert runtime.grid == HemisphereGrid()
+    pose_set = synthetic_pose_set(runtime.grid, num_poses=1, seed=9)
+    errors, status = runtime.predict(pose_set.keypoints[0, 2, 0], pose_set.confidence[0, 2, 0], 0.0)
+    assert status is NormalizationStatus.OK
+    assert errors.shape == (24, 3) and np.all(np.isfinite(errors)) and np.all((errors >= 0) & (errors <= 1))
+
+
+def test_mirrored_features_are_those_of_the_mirror_image():
+    from active_hpe.poseerrnet.features import MIRRORED_KEYPOINT, mirror_features
+    pose_set = synthetic_pose_set(GRID, num_poses=1, seed=6)
+    xy, conf = pose_set.keypoints[0, 3, 1].astype(np.float64), pose_set.confidence[0, 3, 1]
+    conf = conf * np.linspace(0.5, 1.0, NUM_KEYPOINTS)        # distinct confidences, to see them swap
+    features, _ = skeleton_features(xy, conf, 0.2)
+    mirror_xy = (xy * [-1.0, 1.0])[MIRRORED_KEYPOINT]          # the mirror image's left is the original's right
+    mirrored, status = skeleton_features(mirror_xy, conf[MIRRORED_KEYPOINT], 0.2)
+    assert status is NormalizationStatus.OK
+    np.testing.assert_allclose(mirror_features(features), mirrored, atol=1e-5)
+    np.testing.assert_array_equal(mirror_features(mirror_features(features)), features)
+
+
+def test_mirrored_maps_reverse_the_azimuth_turn():
+    from active_hpe.poseerrnet.features import mirror_maps
+    maps = np.arange(8, dtype=float).reshape(1, 4, 2)         # column a holds 2a, 2a + 1
+    np.testing.assert_array_equal(mirror_maps(maps)[0, :, 0], [0, 6, 4, 2])
+    np.testing.assert_array_equal(mirror_maps(mirror_maps(maps)), maps)

@@ -1,0 +1,72 @@
+import json
+
+import numpy as np
+import pytest
+
+from active_hpe.hemisphere import HemisphereGrid
+from active_hpe.poseerrnet import PoseErrNetRuntime
+from active_hpe.poseerrnet import evaluate_cli, train_cli
+from active_hpe.poseerrnet.model_card import NOT_YET_RUN, replace_robustness_section
+from active_hpe.poseerrnet.synthetic import write_dataset
+
+GRID = HemisphereGrid(num_azimuth=8, elevations_deg=(0.0, 30.0))
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("poseerrnet_cli")
+    write_dataset(folder / "dataset", GRID, num_poses=20, seed=5, poses_per_shard=6)
+    argv = ["--dataset", str(folder / "dataset"), "--output", str(folder / "model.onnx"),
+            "--model-card", str(folder / "card.md"), "--max-epochs", "3"]
+    assert train_cli.main(argv) == 0
+    return folder
+
+
+def test_training_command_writes_model_figures_report_and_card(trained):
+    for name in ("model.onnx", "card.md", "model_run/loss_curves.png", "model_run/test_error_maps.png",
+                 "model_run/report.json"):
+        assert (trained / name).stat().st_size > 0, name
+    report = json.loads((trained / "model_run" / "report.json").read_text())
+    assert report["poses"] == {"train": 16, "val": 2, "test": 2}
+    assert report["samples"]["train"] == 16 * 8 * 2
+    assert report["training"]["epochs_run"] == 3
+    card = (trained / "card.md").read_text()
+    assert "| Pearson r, all cells |" in card and "--max-epochs 3" in card and NOT_YET_RUN in card
+    runtime = PoseErrNetRuntime(trained / "model.onnx")
+    assert runtime.grid == GRID and json.loads(runtime.metadata["active_hpe.split"])["seed"] == 0
+
+
+def test_evaluation_command_reproduces_the_held_out_table(trained, capsys):
+    capsys.readouterr()
+    assert evaluate_cli.main(["--model", str(trained / "model.onnx")]) == 0
+    table = capsys.readouterr().out
+    report = json.loads((trained / "model_run" / "report.json").read_text())
+    assert f"| held-out samples (pose x input view) | {report['samples']['test']} |" in table
+    assert f"| MSE of the map | {report['quality']['mse']:.5f} |" in table
+
+
+def test_robustness_section_is_replaced_in_place(trained):
+    card = trained / "card.md"
+    replace_robustness_section(card, "| T1 | 1 |")
+    text = card.read_text()
+    assert "| T1 | 1 |" in text and NOT_YET_RUN not in text and text.count("robustness:begin") == 1
+    (trained / "plain.md").write_text("no markers")
+    with pytest.raises(ValueError):
+        replace_robustness_section(trained / "plain.md", "x")
+
+
+def test_unknown_config_keys_are_refused(tmp_path):
+    from active_hpe.poseerrnet.settings import load_settings
+    (tmp_path / "bad.yaml").write_text("training:\n  learning_rat: 0.1\n")
+    with pytest.raises(ValueError, match="learning_rat"):
+        load_settings(tmp_path / "bad.yaml")
+    (tmp_path / "ok.yaml").write_text("model:\n  encoder_widths: [8, 8, 8, 4]\ntraining:\n  patience: 3\n")
+    model, training = load_settings(tmp_path / "ok.yaml", max_epochs=7, seed=None)
+    assert model.encoder_widths == (8, 8, 8, 4) and training.patience == 3 and training.max_epochs == 7
+    assert np.isclose(sum(training.split_fractions), 1.0)
+
+
+def test_the_repository_config_is_valid():
+    from active_hpe.poseerrnet.settings import load_settings
+    model, training = load_settings(train_cli.ROOT / "config" / "poseerrnet.yaml")
+    assert len(model.encoder_widths) == 4 and training.num_threads == 1

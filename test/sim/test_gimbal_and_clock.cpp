@@ -1,0 +1,134 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/sim_clock.h"
+
+namespace sim = active_hpe::sim;
+
+TEST(PitchGimbal, PitchTowardATarget) {
+  EXPECT_NEAR(sim::pitchToward({0, 0, 2}, {2, 0, 0}), M_PI / 4, 1e-12);   // 45 deg down
+  EXPECT_NEAR(sim::pitchToward({0, 0, 0}, {0, 3, 3}), -M_PI / 4, 1e-12);  // 45 deg up
+  EXPECT_NEAR(sim::pitchToward({1, 1, 1}, {5, 4, 1}), 0.0, 1e-12);
+}
+
+TEST(PitchGimbal, RateLimitAndRange) {
+  sim::GimbalConfig config;
+  config.max_rate = 1.0;
+  sim::PitchGimbal gimbal(config);
+  gimbal.step(0.8, 0.1);
+  EXPECT_NEAR(gimbal.pitch(), 0.1, 1e-12);
+  for (int i = 0; i < 100; ++i) gimbal.step(0.8, 0.1);
+  EXPECT_NEAR(gimbal.pitch(), 0.8, 1e-12);  // arrives, no overshoot
+  for (int i = 0; i < 100; ++i) gimbal.step(3.0, 0.1);
+  EXPECT_NEAR(gimbal.pitch(), config.max_pitch, 1e-12);
+  gimbal.step(std::nan(""), 0.1);  // ignored
+  EXPECT_NEAR(gimbal.pitch(), config.max_pitch, 1e-12);
+  config.min_pitch = 1.0;
+  config.max_pitch = 0.5;
+  EXPECT_THROW(sim::PitchGimbal{config}, std::invalid_argument);
+}
+
+TEST(PitchGimbal, OpticalAxisKeepsItsPitchWhateverTheBodyPitch) {
+  sim::PitchGimbal gimbal;
+  for (int i = 0; i < 100; ++i) gimbal.step(0.3, 0.1);
+  ASSERT_NEAR(gimbal.pitch(), 0.3, 1e-12);
+  for (double body_pitch : {-0.3, 0.0, 0.25}) {
+    const Eigen::Quaterniond body(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(body_pitch, Eigen::Vector3d::UnitY()));
+    const Eigen::Isometry3d camera = gimbal.cameraInBody(body);
+    EXPECT_NEAR((camera.translation() - Eigen::Vector3d(0.1, 0.0, -0.05)).norm(), 0.0, 1e-12);
+    const Eigen::Matrix3d world_camera = body.toRotationMatrix() * camera.linear();
+    const Eigen::Vector3d optical_axis = world_camera.col(2);  // z forward
+    EXPECT_NEAR(std::asin(-optical_axis.z()), 0.3, 1e-9) << body_pitch;
+    EXPECT_NEAR(std::atan2(optical_axis.y(), optical_axis.x()), 1.2, 1e-9);  // yaws with the body
+    EXPECT_NEAR(world_camera.col(0).z(), 0.0, 1e-9);                         // x right stays level
+    EXPECT_LT(world_camera.col(1).z(), 0.0);                                 // y points down
+  }
+}
+
+TEST(SimClock, RealTimeFactorPacesTheSteps) {
+  sim::SimClockConfig config;
+  config.real_time_factor = 2.0;
+  sim::SimClock clock(config, 100.0);
+  EXPECT_EQ(clock.stepsDue(100.0), 0);
+  const int due = clock.stepsDue(100.05);  // 0.05 wall s x 2 = 0.1 sim s = 50 steps
+  EXPECT_EQ(due, 50);
+  clock.advance(due);
+  EXPECT_EQ(clock.stepsDue(100.05), 0);
+  EXPECT_NEAR(clock.time(), 0.1, 1e-12);
+}
+
+TEST(SimClock, FallingBehindBuildsNoBacklog) {
+  sim::SimClockConfig config;
+  config.max_steps_per_tick = 10;
+  sim::SimClock clock(config, 0.0);
+  const int due = clock.stepsDue(1.0);  // 500 steps late
+  EXPECT_EQ(due, 10);
+  clock.advance(due);
+  EXPECT_EQ(clock.stepsDue(1.0), 0);    // the rest was forgotten
+  EXPECT_EQ(clock.stepsDue(1.004), 2);  // and pacing resumes from here
+}
+
+TEST(SimClock, AsFastAsPossible) {
+  sim::SimClockConfig config;
+  config.real_time_factor = 0.0;
+  config.max_steps_per_tick = 37;
+  sim::SimClock clock(config, 0.0);
+  EXPECT_EQ(clock.stepsDue(0.0), 37);
+}
+
+TEST(SimClock, LockstepHoldsAtEachFrameUntilAcknowledged) {
+  sim::SimClockConfig config;
+  config.real_time_factor = 0.0;
+  config.lockstep = true;
+  config.frame_period = 0.1;  // 50 steps
+  config.ack_timeout = 2.0;
+  sim::SimClock clock(config, 0.0);
+  EXPECT_EQ(clock.stepsDue(0.0), 50);  // up to the first frame, not past it
+  clock.advance(50);
+  EXPECT_TRUE(clock.atFrameBoundary());
+  EXPECT_EQ(clock.stepsDue(0.5), 0);
+  EXPECT_TRUE(clock.waitingForAcknowledgement());
+  clock.acknowledge(0.05);  // an older frame does not release it
+  EXPECT_EQ(clock.stepsDue(1.0), 0);
+  clock.acknowledge(0.1);
+  EXPECT_EQ(clock.stepsDue(1.1), 50);
+  EXPECT_FALSE(clock.waitingForAcknowledgement());
+  clock.advance(50);
+  EXPECT_EQ(clock.stepsDue(2.0), 0);   // held at 0.2 s: the wait starts at wall 2.0
+  EXPECT_EQ(clock.stepsDue(3.9), 0);
+  EXPECT_EQ(clock.stepsDue(4.0), 50);  // timed out after 2 wall s
+  EXPECT_EQ(clock.timeouts(), 1);
+}
+
+TEST(SimClock, LockstepHoldsAtTheFirstStepAtOrAfterEachFrameTime) {
+  sim::SimClockConfig config;  // 15 Hz frames, 2 ms steps: frames fall between steps
+  config.real_time_factor = 0.0;
+  config.lockstep = true;
+  sim::SimClock clock(config, 0.0);
+  double wall = 0.0;
+  for (int frame = 1; frame <= 30; ++frame) {
+    while (!clock.atFrameBoundary()) clock.advance(clock.stepsDue(wall));
+    const double frame_time = frame / 15.0;
+    EXPECT_GE(clock.time(), frame_time - 1e-9) << frame;
+    EXPECT_LT(clock.time(), frame_time + config.step) << frame;
+    EXPECT_EQ(clock.stepsDue(wall), 0);
+    clock.acknowledge(frame_time);  // stamped with the frame's own time
+    wall += 0.01;
+    ASSERT_GT(clock.stepsDue(wall), 0) << frame;
+  }
+  EXPECT_EQ(clock.timeouts(), 0);
+}
+
+TEST(SimClock, ValidateNamesTheBadField) {
+  sim::SimClockConfig config;
+  config.step = 0.0;
+  try {
+    config.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("step"), std::string::npos);
+  }
+}
