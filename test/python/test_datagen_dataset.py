@@ -8,7 +8,8 @@ import pytest
 from active_hpe.camera import PinholeCamera
 from active_hpe.datagen.dataset import (PoseRecord, existing_shards, load_dataset, make_metadata, read_metadata,
                                         shard_path, write_metadata, write_shard)
-from active_hpe.datagen.views import hemisphere_camera_poses, look_at
+from active_hpe.camera import look_at
+from active_hpe.datagen.views import hemisphere_camera_poses
 from active_hpe.hemisphere import HemisphereGrid
 
 GRID = HemisphereGrid(num_azimuth=8, elevations_deg=(0.0, 30.0))

@@ -11,7 +11,7 @@ from active_hpe.datagen.dataset import load_dataset
 from active_hpe.datagen.multiview_import import (OPENGL_TO_OPTICAL, ImportConfig, import_capture, read_keypoints,
                                                  read_transforms)
 from active_hpe.datagen.render_task import torso_centre
-from active_hpe.datagen.views import look_at
+from active_hpe.camera import look_at
 from active_hpe.hemisphere import HemisphereGrid
 from active_hpe.human import default_body_model
 from active_hpe.keypoints import LEFT_HIP, RIGHT_HIP

@@ -5,7 +5,7 @@ import pytest
 
 from active_hpe.camera import PinholeCamera, transform_points
 from active_hpe.datagen.triangulation import TriangulationConfig, projection_matrices, triangulate
-from active_hpe.datagen.views import look_at
+from active_hpe.camera import look_at
 from active_hpe.render.projection import invert_transform
 
 CAMERA = PinholeCamera()

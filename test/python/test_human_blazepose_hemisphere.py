@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from active_hpe.camera import PinholeCamera
+from active_hpe.camera import PinholeCamera, look_at
 from active_hpe.human import default_body_model, ground_truth_keypoints
 from active_hpe.human.appearance import body_colours
 from active_hpe.human.poses import GESTURES, aim_pose, walking
@@ -17,15 +17,6 @@ DISTANCE = 4.5   # m from the pelvis
 PERSON = 1
 
 
-def look_at(eye, target):
-    """T_world_camera (optical frame: z forward, x right, y down) of a camera at eye looking at target."""
-    forward = np.asarray(target, dtype=np.float64) - eye
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = right, np.cross(forward, right), forward, eye
-    return T
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from active_hpe.camera import PinholeCamera
+from active_hpe.camera import PinholeCamera, look_at
 from active_hpe.human import ground_truth_keypoints
 from active_hpe.human.ground_truth import (VISIBILITY_OCCLUDED, VISIBILITY_OUT_OF_IMAGE, VISIBILITY_SELF_OCCLUDED,
                                            VISIBILITY_VISIBLE, keypoint_depth_tolerance)
@@ -84,14 +84,6 @@ def test_bad_input_is_rejected():
         ground_truth_keypoints(np.zeros((18, 3)), np.eye(4), CAMERA, np.zeros((240, 320)), np.zeros((240, 320)), 1)
 
 
-def look_at(eye, target):
-    forward = np.asarray(target, dtype=np.float64) - eye
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = right, np.cross(forward, right), forward, eye
-    return T
 
 
 @pytest.fixture(scope="module")

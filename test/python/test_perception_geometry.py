@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from active_hpe.camera import PinholeCamera
+from active_hpe.camera import PinholeCamera, look_at
 from active_hpe.keypoints import INDEX
 from active_hpe.perception.geometry import (camera_bearing, camera_elevation, elevation_of_ray, pixel_ray,
                                             ray_plane_height, subject_root_from_image)
@@ -15,14 +15,6 @@ ANGLE_TOLERANCE = 5e-4
 POSITION_TOLERANCE = 3e-3
 
 
-def look_at(eye, target):
-    forward = np.asarray(target, dtype=np.float64) - eye
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = right, np.cross(forward, right), forward, eye
-    return T
 
 
 def project(T, point):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from active_hpe.camera import PinholeCamera
+from active_hpe.camera import PinholeCamera, look_at
 from active_hpe.render import Background, Lighting, Renderer
 from active_hpe.render.geometry import sphere, _icosphere
 from active_hpe.world import Ground, World
@@ -14,16 +14,6 @@ TRUNK = (4.0, 0.5, 0.3, 3.0)            # x, y, radius, height: 4 m in front of 
 CAMERA_POSITION = np.array([0.0, 0.0, 1.2])
 
 
-def look_at(eye, target):
-    """T_world_camera (optical frame: z forward, x right, y down) of a camera at eye looking at target."""
-    eye = np.asarray(eye, dtype=np.float64)
-    forward = np.asarray(target, dtype=np.float64) - eye
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = right, np.cross(forward, right), forward, eye
-    return T
 
 
 def pixel_rays_world(T_world_camera):

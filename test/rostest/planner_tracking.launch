@@ -8,6 +8,7 @@
   <arg name="duration" default="25.0"/>
   <arg name="kill_planner" default="false"/>
   <arg name="test_name" default="planner_tracks_$(arg mode)"/>
+  <arg name="synthetic_field" default="false" doc="true: a stand-in hpe_node whose field prefers the side view"/>
   <arg name="world_dir" value="$(find active_hpe)/config/worlds/$(arg world)"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -19,6 +20,7 @@
     <param name="world" value="$(arg world_dir)/world.yaml"/>
   </node>
   <node pkg="active_hpe" type="empty_depth_stream.py" name="empty_depth_stream"/>
+  <node if="$(arg synthetic_field)" pkg="active_hpe" type="synthetic_field.py" name="synthetic_field"/>
   <include file="$(find active_hpe)/launch/mapping.launch">
     <arg name="prior_map" value="$(arg world_dir)/world.bt"/>
   </include>
@@ -27,6 +29,8 @@
   </include>
   <test test-name="$(arg test_name)" pkg="active_hpe" type="planner_tracking_check.py" time-limit="240">
     <param name="mode" value="$(arg mode)"/>
+    <param name="expected_view" value="side" if="$(arg synthetic_field)"/>
+    <param name="expected_view" value="$(arg mode)" unless="$(arg synthetic_field)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="kill_planner" value="$(arg kill_planner)"/>
     <param name="world" value="$(arg world_dir)/world.yaml"/>

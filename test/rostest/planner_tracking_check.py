@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""rostest: the drone tracks the walking person in a fixed-view mode.
+"""rostest: the drone tracks the walking person.
 
-Over the run (after a warm-up): the drone never comes within the collision radius plus a margin of a
-trunk (true geometry from the world file), stays within the viewing-distance band of the person for
-most of the time, and holds its mode's view angle from the person's heading. With ~kill_planner the
-planner nodelet is unloaded mid-run and the trajectory server must hold within its deadline."""
+Over the run (after a warm-up): the drone never enters the inflated map around a trunk (true geometry
+from the world file), stays within the viewing-distance band of the person for most of the time, and
+holds the expected view angle from the person's heading: its fixed-view mode's, or in active mode the
+view the perception field prefers. With ~kill_planner the planner nodelet is unloaded mid-run and the
+trajectory server must hold within its deadline."""
 
 import math
 import unittest
@@ -18,7 +19,7 @@ from nodelet.srv import NodeletUnload
 
 from active_hpe.msg import HumanState, PositionCommand
 
-VIEW_ANGLE = {"front": 0.0, "side": math.pi / 2, "back": math.pi}
+VIEW_ANGLE = {"front": 0.0, "side": math.pi / 2, "back": math.pi}  # from the heading
 WARM_UP = 8.0            # s of sim time to take off and reach the view
 DISTANCE_TOLERANCE = 1.0  # m around the band
 ANGLE_TOLERANCE = math.radians(35.0)
@@ -32,6 +33,7 @@ def wrap(angle):
 class PlannerTrackingTest(unittest.TestCase):
     def setUp(self):
         self.mode = rospy.get_param("~mode")
+        self.expected_view = rospy.get_param("~expected_view")
         self.duration = rospy.get_param("~duration")
         self.kill = rospy.get_param("~kill_planner")
         with open(rospy.get_param("~world")) as f:
@@ -55,7 +57,7 @@ class PlannerTrackingTest(unittest.TestCase):
         p = msg.pose.pose.position
         s = self.subject.root.position
         offset = np.array([p.x - s.x, p.y - s.y, p.z - (s.z + self.look_at)])
-        view_error = wrap(math.atan2(offset[1], offset[0]) - (self.subject.heading + VIEW_ANGLE[self.mode]))
+        view_error = wrap(math.atan2(offset[1], offset[0]) - (self.subject.heading + VIEW_ANGLE[self.expected_view]))
         to_axes = np.hypot(self.trunks[:, 0] - p.x, self.trunks[:, 1] - p.y) - self.trunks[:, 2]
         below_top = p.z < self.trunks[:, 3]
         clearance = float(np.min(np.where(below_top, to_axes, np.inf))) if len(self.trunks) else np.inf

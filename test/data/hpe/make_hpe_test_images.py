@@ -14,7 +14,7 @@ import os
 import cv2
 import numpy as np
 
-from active_hpe.camera import PinholeCamera
+from active_hpe.camera import PinholeCamera, look_at
 from active_hpe.human import default_body_model, ground_truth_keypoints
 from active_hpe.human.appearance import body_colours
 from active_hpe.human.poses import GESTURES, aim_pose, walking
@@ -31,14 +31,6 @@ VIEWS = [(0, "stand", a, e) for a, e in ((0, 0), (45, 20), (90, 0), (180, 20))] 
         [(2, "arms_crossed", a, e) for a, e in ((0, 20), (60, 0), (225, 0), (300, 20))]
 
 
-def look_at(eye, target):
-    forward = np.asarray(target, dtype=np.float64) - eye
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = right, np.cross(forward, right), forward, eye
-    return T
 
 
 def main():
