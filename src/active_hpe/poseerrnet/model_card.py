@@ -8,6 +8,14 @@ ROBUSTNESS_BEGIN, ROBUSTNESS_END = "<!-- robustness:begin -->", "<!-- robustness
 NOT_YET_RUN = "Not yet run: `scripts/robustness_table --frames FOLDER --model-card models/poseerrnet.md`."
 
 
+def _baseline_note(quality):
+    """Says so when the net has not learnt more than the training set's mean map."""
+    if quality["mse"] < 0.95 * quality["mean_map_mse"]:
+        return ""
+    return ("\n**Not better than the mean map yet:** the map's MSE is within 5 % of the mean-map baseline's, so the "
+            "net adds little beyond the average error per camera-relative cell; it needs more poses.\n")
+
+
 def write_model_card(path, report, quality_markdown):
     model, training, meta = report["model"], report["training"], report["dataset_metadata"]
     sources = ", ".join(f"{name} {count}" for name, count in sorted(report["pose_sources"].items()))
@@ -55,7 +63,7 @@ The best view is the argmin cell of a map. Front view = the person's front (abso
 lowest elevation; oracle = the true best view.
 
 {quality_markdown}
-
+{_baseline_note(report["quality"])}
 ## Robustness (the paper's Table II)
 {ROBUSTNESS_BEGIN}
 {NOT_YET_RUN}

@@ -6,7 +6,7 @@ for the shipped model.
 
 import numpy as np
 
-from ..camera import PinholeCamera
+from ..camera import PinholeCamera, look_at
 from ..keypoints import NUM_COCO, with_neck
 from ..datagen.dataset import FIELDS, PoseRecord, make_metadata, write_metadata, write_shard
 from .samples import PoseSet
@@ -46,18 +46,6 @@ def random_pose(rng):
     return (points - _HIPS.mean(axis=0)) @ rotation.T + _HIPS.mean(axis=0)
 
 
-def _look_at(eye, target):
-    """T_world_camera (4x4, optical frame: z forward, x right, y down)."""
-    forward = (target - eye) / np.linalg.norm(target - eye)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    down = np.cross(forward, right)
-    T = np.eye(4)
-    T[:3, :3] = np.column_stack([right, down, forward])
-    T[:3, 3] = eye
-    return T
-
-
 def keypoint_difficulty(points, direction):
     """(17,) in [0, 1]: how hidden each keypoint is from direction (unit, subject -> camera): points behind
     the torso centre are hidden, the face from behind most of all."""
@@ -85,7 +73,7 @@ def generate(grid, num_poses, seed=0, camera=None, distance=4.5):
         for a in range(num_azimuth):
             for e in range(num_elevation):
                 d = directions[a, e]
-                T = _look_at(TORSO_CENTER + distance * d, TORSO_CENTER)
+                T = look_at(TORSO_CENTER + distance * d, TORSO_CENTER)
                 gt = camera.project((points - T[:3, 3]) @ T[:3, :3])
                 s = float(np.max(gt.max(axis=0) - gt.min(axis=0)))
                 difficulty = keypoint_difficulty(points, d)

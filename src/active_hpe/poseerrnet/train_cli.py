@@ -4,6 +4,7 @@ loss curves, predicted-vs-true maps, a report and (optionally) the model card.""
 import argparse
 import collections
 import json
+import os
 import shlex
 import sys
 import time
@@ -27,7 +28,7 @@ NUM_EXAMPLE_MAPS = 6
 
 def display_path(path):
     """A path relative to the repository when it is inside it (model cards stay machine-independent)."""
-    path = Path(path).resolve()
+    path = Path(os.path.abspath(path))   # not resolve(): a dataset folder may be a symlink into a data disk
     return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
 
 
