@@ -1,151 +1,164 @@
 #include "distance_transform.h"
 
 #include <algorithm>
-#include <cmath>
+#include <cstring>
+
+// The vector helpers below are internal and inlined: the ABI GCC warns about never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace active_hpe::mapping::detail {
 namespace {
 
-// Brute force over the window of each position; lanes are independent, so the inner loop
-// vectorises (an AVX2 clone is picked at load time where the CPU has it).
-__attribute__((target_clones("avx2", "default"))) void windowedMinimum(const std::int32_t* __restrict block,
-                                                                       const int* __restrict reach, int n,
-                                                                       std::int32_t* __restrict result) {
-  for (int q = 0; q < n; ++q) {
-    std::int32_t best[kLanes];
-    for (int l = 0; l < kLanes; ++l) best[l] = block[q * kLanes + l];
-    const int lo = std::max(0, q - reach[q]), hi = std::min(n - 1, q + reach[q]);
-    for (int p = lo; p <= hi; ++p) {
-      const std::int32_t d2 = (q - p) * (q - p);
-      for (int l = 0; l < kLanes; ++l) best[l] = std::min(best[l], block[p * kLanes + l] + d2);
+// kLanes adjacent lanes as one value (GCC vector extension: SIMD where the target has it, and the
+// functions below get an AVX2 clone, picked at load time where the CPU has it).
+using Lanes = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+
+Lanes load(const std::int32_t* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+static_assert(kLanes == 8, "reduce() is written for 8 lanes");
+
+template <typename Op>
+std::int32_t reduce(const Lanes& lanes, Op op) {
+  Lanes v = lanes;
+  v = op(v, __builtin_shuffle(v, Lanes{4, 5, 6, 7, 0, 1, 2, 3}));
+  v = op(v, __builtin_shuffle(v, Lanes{2, 3, 0, 1, 6, 7, 4, 5}));
+  v = op(v, __builtin_shuffle(v, Lanes{1, 0, 3, 2, 5, 4, 7, 6}));
+  return v[0];
+}
+
+// Lists, in one read of the lanes, (1) the candidates: the positions p that can be the strict
+// minimiser of some other position in some lane. p beats p + 1 at some q > p only if f(p + 1) >
+// f(p) + 1 (otherwise (q - p - 1)^2 + f(p + 1) <= (q - p)^2 + f(p) for every q > p), and mirrored
+// for q < p; usually the few edges of obstacles. (2) The active positions: those where some lane is
+// > 1 (any other source is at least 1 away, so values <= 1 are final).
+__attribute__((target_clones("avx2", "default"))) void classifyPositions(const std::int32_t* __restrict data, int n,
+                                                                          std::size_t stride,
+                                                                          int* __restrict candidates,
+                                                                          int* __restrict candidate_count,
+                                                                          int* __restrict active,
+                                                                          int* __restrict active_count) {
+  auto any = [](const Lanes& x, const Lanes& y) -> Lanes { return x | y; };
+  int candidate_end = 0, active_end = 0;
+  int serves_left = 0;  // p is lower than p - 1 by more than 1 in some lane
+  Lanes a = load(data);
+  for (int p = 0; p < n; ++p) {
+    // Bit 0: p rises to p + 1 by more than 1 (p serves q > p); bit 1: p + 1 serves q <= p; bit 2: active.
+    std::int32_t flags;
+    if (p + 1 < n) {
+      // The next block of lanes is next in memory: fetch its line now.
+      __builtin_prefetch(data + (p + 1) * stride + 2 * kLanes);
+      const Lanes b = load(data + (p + 1) * stride);
+      const Lanes rise = b - a;
+      flags = reduce(((rise > 1) & 1) | ((rise < -1) & 2) | ((a > 1) & 4), any);
+      a = b;
+    } else {
+      flags = reduce((a > 1) & 4, any);
     }
-    for (int l = 0; l < kLanes; ++l) result[q * kLanes + l] = best[l];
+    candidates[candidate_end] = p;
+    candidate_end += ((flags & 1) | serves_left) != 0;
+    active[active_end] = p;
+    active_end += (flags & 4) != 0;
+    serves_left = flags & 2;
+  }
+  *candidate_count = candidate_end;
+  *active_count = active_end;
+}
+
+// f'(q) = min(f(q), min over the candidates p of f(p) + (q - p)^2) at the active q, scanning outwards
+// from q only while (q - p)^2 can still lower some lane; `rows` holds the candidates' lanes before
+// the pass.
+__attribute__((target_clones("avx2", "default"))) void minimumOverCandidates(
+    const int* __restrict candidates, const std::int32_t* __restrict rows, int candidate_count,
+    const int* __restrict active, int active_count, std::int32_t* __restrict data, std::size_t stride) {
+  auto min = [](const Lanes& x, const Lanes& y) -> Lanes { return x < y ? x : y; };
+  auto max = [](const Lanes& x, const Lanes& y) -> Lanes { return x > y ? x : y; };
+  constexpr int kFarCells = 1 << 15;  // farther than any line, (kFarCells)^2 >= any bound
+  int next = 0;  // first candidate >= q
+  for (int k = 0; k < active_count; ++k) {
+    const int q = active[k];
+    while (next < candidate_count && candidates[next] < q) ++next;
+    std::int32_t* own = data + q * stride;
+    Lanes best = load(own);
+    // Outwards by distance, nearer side first; the bound tightens as the lanes find near sources.
+    std::int32_t bound = reduce(best, max);
+    int right = next, left = next - 1;
+    for (;;) {
+      const int d_right = right < candidate_count ? candidates[right] - q : kFarCells;
+      const int d_left = left >= 0 ? q - candidates[left] : kFarCells;
+      const int i = d_right <= d_left ? right++ : left--;
+      const int d = std::min(d_right, d_left);
+      if (d * d >= bound) break;
+      best = min(best, load(rows + i * kLanes) + d * d);
+      bound = reduce(best, max);
+    }
+    std::memcpy(own, &best, sizeof best);
   }
 }
-
-// Largest |q - p| at which a source p can still lower a value f: (q - p)^2 < f.
-int reachOf(std::int32_t f, int n) {
-  if (f >= kFarSquared) return n;
-  if (f == 0) return -1;
-  int r = static_cast<int>(std::sqrt(float(f - 1)));  // floor(sqrt(f - 1)), corrected for rounding
-  if (r * r > f - 1) --r;
-  if ((r + 1) * (r + 1) <= f - 1) ++r;
-  return r;
-}
-
-// Rough cycles: a window step serves all lanes in ~2 cycles, an envelope step ~30 per lane.
-constexpr double kWindowStepCost = 2.0, kEnvelopeStepCost = 30.0;
 
 }  // namespace
 
-void SquaredDistanceTransform::transformZ(const std::uint8_t* labels, std::uint8_t target, int ny, int nz,
-                                          std::int32_t* out_plane) {
-  // Between two consecutive targets a and b the distance is min(z - a, b - z): find the targets,
-  // then fill each gap in a loop the compiler vectorises.
-  for (int y = 0; y < ny; ++y) {
-    const std::uint8_t* in = labels + static_cast<size_t>(y) * nz;
-    std::int32_t* out = out_plane + static_cast<size_t>(y) * nz;
-    int previous = -1;
-    for (int z = 0; z < nz; ++z) {
-      if (in[z] != target) continue;
-      if (previous < 0) {
-        for (int i = 0; i < z; ++i) out[i] = (z - i) * (z - i);
-      } else {
-        for (int i = previous + 1; i < z; ++i) {
-          const int d = std::min(i - previous, z - i);
-          out[i] = d * d;
-        }
+__attribute__((target_clones("avx2", "default"))) void transformZ(const std::uint8_t* labels, int columns, int nz,
+                                                                   int padded_nz, std::int32_t* to_occupied,
+                                                                   std::int32_t* to_free) {
+  for (int column = 0; column < columns; ++column, labels += nz, to_occupied += padded_nz, to_free += padded_nz) {
+    // In a run [a, end) of equal labels the other kind is at a - 1 and end (where inside the column).
+    for (int a = 0; a < nz;) {
+      // The run's end, 8 labels at a time while they all equal labels[a] (columns are mostly long runs).
+      const std::uint64_t run_of_8 = 0x0101010101010101ull * labels[a];
+      int end = a + 1;
+      while (end + 8 <= nz) {
+        std::uint64_t next_8;
+        std::memcpy(&next_8, labels + end, sizeof next_8);
+        if (next_8 != run_of_8) break;
+        end += 8;
       }
-      out[z] = 0;
-      previous = z;
+      while (end < nz && labels[end] == labels[a]) ++end;
+      std::int32_t* to_own = labels[a] ? to_occupied : to_free;
+      std::int32_t* to_other = labels[a] ? to_free : to_occupied;
+      const int far = nz + 1;  // farther than any cell of the column
+      const int below = a > 0 ? a - 1 : -far, above = end < nz ? end : nz + far;
+      for (int z = a; z < end; ++z) {
+        const int d = std::min(z - below, above - z);
+        to_own[z] = 0;
+        to_other[z] = d >= far ? kFarSquared : d * d;
+      }
+      a = end;
     }
-    if (previous < 0) {
-      std::fill(out, out + nz, kFarSquared);
-    } else {
-      for (int i = previous + 1; i < nz; ++i) out[i] = (i - previous) * (i - previous);
-    }
+    for (int z = nz; z < padded_nz; ++z) to_occupied[z] = to_free[z] = 0;
   }
 }
 
-void SquaredDistanceTransform::transformLanes(std::int32_t* data, int n, std::size_t stride, int lanes) {
-  // Most blocks are already final (every lane constant along the line, or without any source):
-  // find out by reading only.
-  std::int32_t lo[kLanes], hi[kLanes];
-  for (int l = 0; l < kLanes; ++l) lo[l] = hi[l] = l < lanes ? data[l] : 0;
-  if (lanes == kLanes) {  // the common case, in a form the compiler vectorises
-    for (int i = 1; i < n; ++i) {
-      const std::int32_t* in = data + i * stride;
-      for (int l = 0; l < kLanes; ++l) {
-        lo[l] = std::min(lo[l], in[l]);
-        hi[l] = std::max(hi[l], in[l]);
-      }
-    }
-  } else {
-    for (int i = 1; i < n; ++i)
-      for (int l = 0; l < lanes; ++l) {
-        lo[l] = std::min(lo[l], data[i * stride + l]);
-        hi[l] = std::max(hi[l], data[i * stride + l]);
-      }
-  }
-  bool final = true;
-  for (int l = 0; l < lanes; ++l) final = final && (lo[l] == hi[l] || lo[l] >= kFarSquared);
-  if (final) return;
-
-  // Unused lanes hold 0 (a source): they cost nothing and are not written back.
-  block_.assign(static_cast<size_t>(n) * kLanes, 0);
-  for (int i = 0; i < n; ++i) std::copy(data + i * stride, data + i * stride + lanes, block_.data() + i * kLanes);
-  reach_.resize(n);
-  double window_steps = 0.0;
-  for (int q = 0; q < n; ++q) {
-    const std::int32_t* row = block_.data() + q * kLanes;
-    reach_[q] = reachOf(*std::max_element(row, row + kLanes), n);
-    window_steps += std::min(n, 2 * reach_[q] + 1);
-  }
-  if (window_steps * kWindowStepCost <= double(n) * lanes * kEnvelopeStepCost) {
-    result_.resize(block_.size());
-    windowedMinimum(block_.data(), reach_.data(), n, result_.data());
-    for (int i = 0; i < n; ++i) std::copy(result_.data() + i * kLanes, result_.data() + i * kLanes + lanes, data + i * stride);
+void SquaredDistanceTransform::transformAxis(std::int32_t* data, int n, std::size_t width) {
+  const std::size_t tile_width =
+      std::min(width, kLanes * std::max<std::size_t>(1, kTileBytes / (n * kLanes * sizeof(std::int32_t))));
+  if (tile_width == width) {
+    for (std::size_t l = 0; l < width; l += kLanes) transformLanes(data + l, n, width);
     return;
   }
-  line_.resize(n);
-  for (int l = 0; l < lanes; ++l) {
-    for (int i = 0; i < n; ++i) line_[i] = block_[i * kLanes + l];
-    transformLine(line_.data(), n);
-    for (int i = 0; i < n; ++i) data[i * stride + l] = line_[i];
+  tile_.resize(n * tile_width);
+  for (std::size_t first = 0; first < width; first += tile_width) {
+    const std::size_t w = std::min(tile_width, width - first);
+    for (int i = 0; i < n; ++i) std::copy_n(data + i * width + first, w, tile_.data() + i * w);
+    for (std::size_t l = 0; l < w; l += kLanes) transformLanes(tile_.data() + l, n, w);
+    for (int i = 0; i < n; ++i) std::copy_n(tile_.data() + i * w, w, data + i * width + first);
   }
 }
 
-void SquaredDistanceTransform::transformLine(std::int32_t* f, int n) {
-  vertex_.resize(n);
-  height_.resize(n);
-  int* __restrict vertex = vertex_.data();
-  std::int64_t* __restrict height = height_.data();
-  // Lower envelope of the parabolas of the only sources that can win somewhere else: p can be the
-  // minimiser at q > p only if f[p + 1] > f[p] + 2 (q - p) - 1 >= f[p] + 1 (and mirrored for q < p),
-  // so a line that is flat apart from a few dips only enters its dips. Intersections are compared by
-  // cross-multiplication (no division): parabola p (left neighbour r) is hidden by q when
-  // s(p, q) <= s(r, p), s(a, b) = (H(b) - H(a)) / 2 (b - a), H(a) = f[a] + a^2.
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (f[q] >= kFarSquared) continue;
-    const bool serves_right = q + 1 < n && f[q + 1] > f[q] + 1;
-    const bool serves_left = q > 0 && f[q - 1] > f[q] + 1;
-    if (!serves_right && !serves_left) continue;
-    const std::int64_t hq = std::int64_t(f[q]) + std::int64_t(q) * q;
-    while (k >= 1 && (hq - height[k]) * (vertex[k] - vertex[k - 1]) <= (height[k] - height[k - 1]) * (q - vertex[k])) --k;
-    ++k;
-    vertex[k] = q;
-    height[k] = hq;
-  }
-  if (k < 0) return;  // every cell is its own best source
-  // Read the envelope (parabola j + 1 takes over from j where s(j, j + 1) < q), in place, against
-  // each cell's own value: (q - p)^2 + f[p] = q^2 - 2 q p + H(p).
-  int j = 0;
-  for (int q = 0; q < n; ++q) {
-    while (j < k && height[j + 1] - height[j] < 2 * std::int64_t(q) * (vertex[j + 1] - vertex[j])) ++j;
-    const std::int64_t from_envelope = height[j] + std::int64_t(q) * (q - 2 * vertex[j]);
-    f[q] = static_cast<std::int32_t>(std::min<std::int64_t>(f[q], from_envelope));
-  }
+void SquaredDistanceTransform::transformLanes(std::int32_t* data, int n, std::size_t stride) {
+  candidates_.resize(n);
+  active_.resize(n);
+  int candidate_count, active_count;
+  classifyPositions(data, n, stride, candidates_.data(), &candidate_count, active_.data(), &active_count);
+  if (candidate_count == 0 || active_count == 0) return;  // the lanes are final
+  candidate_rows_.resize(static_cast<size_t>(candidate_count) * kLanes);
+  for (int i = 0; i < candidate_count; ++i)
+    std::copy_n(data + candidates_[i] * stride, kLanes, candidate_rows_.data() + i * kLanes);
+  minimumOverCandidates(candidates_.data(), candidate_rows_.data(), candidate_count, active_.data(), active_count, data,
+                        stride);
 }
 
 }  // namespace active_hpe::mapping::detail

@@ -1,5 +1,7 @@
 #include "active_hpe/mapping/esdf_map.h"
 
+#include "active_hpe/common/trilinear.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -8,6 +10,20 @@
 #include "distance_transform.h"
 
 namespace active_hpe::mapping {
+namespace {
+
+// One column of the field from its two squared distances: one of them is 0, the cell's own kind
+// (so an occupied cell is one at 0 from the nearest occupied centre); kFarSquared is clamped to the
+// table's last entry. Vectorises (gathers) in the AVX2 clone.
+__attribute__((target_clones("avx2", "default"))) void combineColumn(const std::int32_t* __restrict squared_occupied,
+                                                                      const std::int32_t* __restrict squared_free,
+                                                                      int nz, const float* __restrict table, int last,
+                                                                      float* __restrict out) {
+  for (int z = 0; z < nz; ++z)
+    out[z] = table[2 * std::min(squared_occupied[z] + squared_free[z], last) + (squared_occupied[z] == 0)];
+}
+
+}  // namespace
 
 void EsdfConfig::validate() const {
   if (!(max_distance > 0.0 && std::isfinite(max_distance)))
@@ -21,42 +37,63 @@ void EsdfMap::update(const OccupancyGrid& grid) {
   window_origin_ = grid.windowOrigin();
   window_cells_ = grid.windowCells();
   const int nx = window_cells_.x(), ny = window_cells_.y(), nz = window_cells_.z();
-  const size_t plane_size = static_cast<size_t>(ny) * nz;
-  if (!*transform_) *transform_ = std::make_shared<detail::SquaredDistanceTransform>();
-  detail::SquaredDistanceTransform& transform = **transform_;
-
   std::vector<std::uint8_t>& occupancy = *occupancy_;
   grid.copyOccupancy(config_.unknown_as_occupied, &occupancy);
   distances_.resize(occupancy.size());
-  const float max_distance = static_cast<float>(config_.max_distance);
   if (std::find(occupancy.begin(), occupancy.end(), 1) == occupancy.end()) {
-    std::fill(distances_.begin(), distances_.end(), max_distance);
+    std::fill(distances_.begin(), distances_.end(), static_cast<float>(config_.max_distance));
     return;
   }
-  std::vector<std::int32_t>& squared_to_occupied = *squared_to_occupied_;
-  std::vector<std::int32_t>& squared_to_free = *squared_to_free_;
-  squared_to_occupied.resize(occupancy.size());
-  squared_to_free.resize(occupancy.size());
-  for (auto [squared, target] : {std::pair{squared_to_occupied.data(), std::uint8_t{1}},
-                                 std::pair{squared_to_free.data(), std::uint8_t{0}}}) {
-    // z and y per x-plane, while the plane is in cache; then x.
-    for (int x = 0; x < nx; ++x) {
-      std::int32_t* plane = squared + x * plane_size;
-      detail::SquaredDistanceTransform::transformZ(occupancy.data() + x * plane_size, target, ny, nz, plane);
-      for (int z = 0; z < nz; z += detail::kLanes)
-        transform.transformLanes(plane + z, ny, nz, std::min(detail::kLanes, nz - z));
-    }
-    for (int y = 0; y < ny; ++y)
-      for (int z = 0; z < nz; z += detail::kLanes)
-        transform.transformLanes(squared + static_cast<size_t>(y) * nz + z, nx, plane_size,
-                                 std::min(detail::kLanes, nz - z));
+  if (!*transform_) *transform_ = std::make_shared<detail::SquaredDistanceTransform>();
+  detail::SquaredDistanceTransform& transform = **transform_;
+
+  // Working layout: z padded to whole blocks of lanes; the padding holds 0 in both transforms (a
+  // constant lane is final and never raises its neighbours' bound).
+  const int padded_nz = (nz + detail::kLanes - 1) / detail::kLanes * detail::kLanes;
+  const size_t padded_plane = static_cast<size_t>(ny) * padded_nz;
+  std::vector<std::int32_t>& to_occupied = *squared_to_occupied_;
+  std::vector<std::int32_t>& to_free = *squared_to_free_;
+  to_occupied.resize(nx * padded_plane);
+  to_free.resize(nx * padded_plane);
+  // z and y per x-plane, while the plane is in cache; then x, combined into distances tile by tile.
+  for (int x = 0; x < nx; ++x) {
+    detail::transformZ(occupancy.data() + static_cast<size_t>(x) * ny * nz, ny, nz, padded_nz,
+                       to_occupied.data() + x * padded_plane, to_free.data() + x * padded_plane);
+    transform.transformAxis(to_occupied.data() + x * padded_plane, ny, padded_nz);
+    transform.transformAxis(to_free.data() + x * padded_plane, ny, padded_nz);
   }
-  const float res = static_cast<float>(resolution_);
-  for (size_t i = 0; i < distances_.size(); ++i) {
-    const float d = occupancy[i] ? -(std::sqrt(float(squared_to_free[i])) - 1.0f) * res
-                                 : std::sqrt(float(squared_to_occupied[i])) * res;
-    distances_[i] = std::clamp(d, -max_distance, max_distance);
+  const int max_squared = (nx - 1) * (nx - 1) + (ny - 1) * (ny - 1) + (nz - 1) * (nz - 1);
+  const float* table = distanceTable(max_squared).values.data();
+  transform.finishAxis(
+      to_occupied.data(), to_free.data(), nx, padded_plane, padded_nz,
+      [&](size_t first, size_t width, const std::int32_t* squared_occupied, const std::int32_t* squared_free) {
+        const int first_y = static_cast<int>(first / padded_nz);
+        for (int x = 0; x < nx; ++x)
+          for (int y = first_y; y < first_y + static_cast<int>(width / padded_nz); ++y) {
+            const size_t cell = (static_cast<size_t>(x) * ny + y) * nz;
+            const size_t lane = x * width + static_cast<size_t>(y - first_y) * padded_nz;
+            combineColumn(squared_occupied + lane, squared_free + lane, nz, table, max_squared + 1,
+                          distances_.data() + cell);
+          }
+      });
+}
+
+const EsdfMap::DistanceTable& EsdfMap::distanceTable(int max_squared) {
+  DistanceTable& table = *distance_table_;
+  if (table.max_squared == max_squared && table.resolution == resolution_ && table.max_distance == config_.max_distance)
+    return table;
+  table.max_squared = max_squared;
+  table.resolution = resolution_;
+  table.max_distance = config_.max_distance;
+  table.values.resize(2 * (static_cast<size_t>(max_squared) + 2));
+  const float res = static_cast<float>(resolution_), max_distance = static_cast<float>(config_.max_distance);
+  for (int s = 0; s <= max_squared + 1; ++s) {
+    // Free: the distance to the nearest occupied centre; occupied: -(to the nearest free one - res).
+    const float cells = std::sqrt(static_cast<float>(s <= max_squared ? s : detail::kFarSquared));
+    table.values[2 * s] = std::clamp(cells * res, -max_distance, max_distance);
+    table.values[2 * s + 1] = std::clamp((1.0f - cells) * res, -max_distance, max_distance);
   }
+  return table;
 }
 
 double EsdfMap::cellDistance(const Eigen::Vector3i& global_index) const {
@@ -79,38 +116,8 @@ double EsdfMap::interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient)
     if (gradient) gradient->setZero();
     return config_.max_distance;
   }
-  // Continuous index relative to the first cell centre; clamped into the window.
-  Eigen::Vector3d c = p / resolution_ - window_origin_.cast<double>() - Eigen::Vector3d::Constant(0.5);
-  Eigen::Vector3i i0;
-  Eigen::Vector3d f;
-  Eigen::Vector3d inside = Eigen::Vector3d::Ones();  // 0 where the query was clamped: no slope there
-  for (int a = 0; a < 3; ++a) {
-    const double hi = window_cells_[a] - 1;
-    if (c[a] < 0.0 || c[a] > hi) inside[a] = 0.0;
-    c[a] = std::clamp(c[a], 0.0, hi);
-    i0[a] = std::min(static_cast<int>(std::floor(c[a])), window_cells_[a] - 2);
-    f[a] = c[a] - i0[a];
-  }
-  double v[2][2][2];
-  for (int dx = 0; dx < 2; ++dx)
-    for (int dy = 0; dy < 2; ++dy)
-      for (int dz = 0; dz < 2; ++dz) v[dx][dy][dz] = at(i0.x() + dx, i0.y() + dy, i0.z() + dz);
-  // Interpolate along z, then y, then x.
-  double vz[2][2];
-  for (int dx = 0; dx < 2; ++dx)
-    for (int dy = 0; dy < 2; ++dy) vz[dx][dy] = v[dx][dy][0] * (1 - f.z()) + v[dx][dy][1] * f.z();
-  const double vy0 = vz[0][0] * (1 - f.y()) + vz[0][1] * f.y();
-  const double vy1 = vz[1][0] * (1 - f.y()) + vz[1][1] * f.y();
-  const double d = vy0 * (1 - f.x()) + vy1 * f.x();
-  if (gradient) {
-    const double dz00 = v[0][0][1] - v[0][0][0], dz01 = v[0][1][1] - v[0][1][0];
-    const double dz10 = v[1][0][1] - v[1][0][0], dz11 = v[1][1][1] - v[1][1][0];
-    const double gz = (1 - f.x()) * ((1 - f.y()) * dz00 + f.y() * dz01) + f.x() * ((1 - f.y()) * dz10 + f.y() * dz11);
-    const double gy = (1 - f.x()) * (vz[0][1] - vz[0][0]) + f.x() * (vz[1][1] - vz[1][0]);
-    const double gx = vy1 - vy0;
-    *gradient = Eigen::Vector3d(gx, gy, gz).cwiseProduct(inside) / resolution_;
-  }
-  return d;
+  const VoxelBox box{resolution_, window_origin_, window_cells_};
+  return interpolateTrilinear(box, p, [this](int x, int y, int z) { return at(x, y, z); }, gradient);
 }
 
 }  // namespace active_hpe::mapping

@@ -115,6 +115,10 @@ std::optional<Eigen::Vector3d> TrackingPlanner::fixedViewGoal(double view_angle,
     const Eigen::Vector3d goal =
         centre + distance * Eigen::Vector3d(std::cos(elevation) * std::cos(yaw), std::cos(elevation) * std::sin(yaw),
                                             std::sin(elevation));
+    if (!map.grid.inWindow(goal)) {
+      *reason = "the view is beyond the local map: approaching it";
+      return goal;  // plan() heads for it through the window's edge
+    }
     const ViewpointStatus status = selector_.check(goal, subject, map.grid, map.esdf);
     if (status == ViewpointStatus::kValid) {
       *reason = k == 0 ? "the fixed view" : "the fixed view is blocked: " + std::to_string(offset * 180.0 / M_PI) + " deg beside it";
@@ -169,6 +173,15 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
   problem.start_velocity = vehicle.velocity;
   problem.goal_position = *plan.goal;
   problem.goal_velocity = Eigen::Vector3d(subject.velocity.x(), subject.velocity.y(), 0.0);
+  if (!map.grid.inWindow(*plan.goal)) {
+    const std::optional<Eigen::Vector3d> waypoint = waypointTowards(vehicle.position, *plan.goal, map);
+    if (!waypoint) {
+      plan.goal_reason += "; no free waypoint towards it";
+      plan.total_ms = elapsedMs(start);
+      return plan;
+    }
+    problem.goal_position = *waypoint;
+  }
   const EsdfDistanceField distance(map.esdf);
   const auto front_end_start = std::chrono::steady_clock::now();
   const AstarResult front_end = trajectory_planner_.searchFrontEnd(map.grid, problem);
@@ -182,6 +195,28 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
   }
   plan.total_ms = elapsedMs(start);
   return plan;
+}
+
+std::optional<Eigen::Vector3d> TrackingPlanner::waypointTowards(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
+                                                                const mapping::MapSnapshot& map) const {
+  // The last point of the straight line to the goal that is inside the window with a margin of a
+  // metre; back along the line from there until a cell is free of the inflated map.
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(1.0);
+  const Eigen::Vector3d low = map.grid.windowMinCorner() + margin, high = map.grid.windowMaxCorner() - margin;
+  const Eigen::Vector3d direction = goal - from;
+  double reach = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    if (direction[a] > 1e-9) reach = std::min(reach, (high[a] - from[a]) / direction[a]);
+    if (direction[a] < -1e-9) reach = std::min(reach, (low[a] - from[a]) / direction[a]);
+  }
+  const double step = map.grid.resolution() / direction.norm();
+  for (double s = reach; s > 0.0; s -= step) {
+    const Eigen::Vector3d p = from + s * direction;
+    if (map.grid.inWindow(p) && !map.grid.isInflatedOccupied(p) &&
+        map.esdf.distance(p) >= config_.viewpoints.collision_margin)
+      return p;
+  }
+  return std::nullopt;
 }
 
 void TrackingPlanner::addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject,

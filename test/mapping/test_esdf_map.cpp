@@ -15,17 +15,18 @@ using Eigen::Vector3i;
 
 namespace {
 
-OccupancyGridConfig gridConfig() {
+OccupancyGridConfig gridConfig(const Vector3d& window_size = Vector3d(1.4, 1.1, 0.8)) {  // 14 x 11 x 8 cells
   OccupancyGridConfig config;
   config.resolution = 0.1;
-  config.window_size = Vector3d(1.4, 1.1, 0.8);  // 14 x 11 x 8 cells
+  config.window_size = window_size;
   config.inflation_radius = 0.0;
   return config;
 }
 
 // A random map in a window moved off the origin, so that the grid's ring buffer is wrapped.
-OccupancyGrid randomGrid(unsigned seed, double occupied_fraction, double unknown_fraction) {
-  OccupancyGrid grid(gridConfig());
+OccupancyGrid randomGrid(unsigned seed, double occupied_fraction, double unknown_fraction,
+                         const Vector3d& window_size = Vector3d(1.4, 1.1, 0.8)) {
+  OccupancyGrid grid(gridConfig(window_size));
   grid.moveWindowTo(Vector3d(0.43, -0.27, 0.18));
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -90,6 +91,26 @@ TEST(EsdfMap, EqualsBruteForceOnRandomMaps) {
   expectEqualsBruteForce(randomGrid(5, 0.4, 0.1), false);   // dense: deep negative regions
   expectEqualsBruteForce(randomGrid(6, 0.002, 0.0), false); // sparse: long distances
   expectEqualsBruteForce(randomGrid(7, 0.03, 0.2), true);
+}
+
+TEST(EsdfMap, EqualsBruteForceOnWindowsOfAnyHeight) {
+  // Heights that are not whole blocks of transform lanes (padded internally), one below a block.
+  expectEqualsBruteForce(randomGrid(11, 0.05, 0.1, Vector3d(1.2, 0.9, 0.5)), false);   // 5 cells
+  expectEqualsBruteForce(randomGrid(12, 0.03, 0.1, Vector3d(1.0, 1.3, 1.1)), false);   // 11 cells
+  expectEqualsBruteForce(randomGrid(13, 0.3, 0.0, Vector3d(0.7, 0.6, 1.7)), false);    // 17 cells, dense
+}
+
+TEST(EsdfMap, AWindowWithoutFreeCellsIsDeepInside) {
+  OccupancyGrid grid(gridConfig(Vector3d(0.3, 0.3, 0.3)));
+  const Vector3i lo = grid.windowOrigin(), hi = lo + grid.windowCells();
+  for (int x = lo.x(); x < hi.x(); ++x)
+    for (int y = lo.y(); y < hi.y(); ++y)
+      for (int z = lo.z(); z < hi.z(); ++z) grid.setOccupied(grid.cellCentre(Vector3i(x, y, z)));
+  EsdfConfig config;
+  config.max_distance = 5.0;
+  EsdfMap esdf(config);
+  esdf.update(grid);
+  EXPECT_EQ(esdf.cellDistance(lo), -5.0);  // no free cell anywhere: clamped
 }
 
 TEST(EsdfMap, HandMadeBlock) {

@@ -183,3 +183,18 @@ TEST(TrackingPlanner, KeepsUpWithAWalkingSubjectInSideMode) {
   }
   EXPECT_LT(worst_late_error, 15.0 * M_PI / 180.0);
 }
+
+TEST(TrackingPlanner, ASubjectBeyondTheLocalMapIsApproached) {
+  const MapSnapshot map = makeMap();  // 14 x 14 m around the origin
+  TrackingPlanner planner;            // active mode without a field: the default (front) view
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  SubjectState subject;
+  subject.position = Eigen::Vector3d(16.0, 2.0, 0.0);  // walked away, out of the window
+  const TrackingPlan plan = planner.plan(0.0, vehicle, subject, nullptr, map);
+  ASSERT_TRUE(plan.ok()) << plan.goal_reason << " " << toString(plan.path.status);
+  const Eigen::Vector3d end = plan.trajectory->position.evaluate(plan.trajectory->position.duration());
+  EXPECT_TRUE(map.grid.inWindow(end));
+  EXPECT_LT((end - subject.position).norm(), (vehicle.position - subject.position).norm() - 4.0);
+  EXPECT_NE(plan.goal_reason.find("beyond the local map"), std::string::npos);
+}

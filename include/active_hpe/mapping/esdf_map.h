@@ -69,6 +69,17 @@ class EsdfMap {
   ScratchSpace<std::vector<std::uint8_t>> occupancy_;
   ScratchSpace<std::vector<std::int32_t>> squared_to_occupied_, squared_to_free_;
   ScratchSpace<std::shared_ptr<detail::SquaredDistanceTransform>> transform_;
+
+  // The clamped signed distance of every squared cell distance s <= max_squared (and of "none in the
+  // window" at s = max_squared + 1), at 2 s for a free cell and 2 s + 1 for an occupied one: one
+  // lookup per cell instead of a square root. Rebuilt when the window or the config changes.
+  struct DistanceTable {
+    int max_squared = -1;
+    double resolution = 0.0, max_distance = 0.0;
+    std::vector<float> values;
+  };
+  const DistanceTable& distanceTable(int max_squared);
+  ScratchSpace<DistanceTable> distance_table_;
 };
 
 }  // namespace active_hpe::mapping

@@ -94,6 +94,9 @@ class TrackingPlanner {
  private:
   std::optional<Eigen::Vector3d> fixedViewGoal(double view_angle, const Eigen::Vector3d& subject, double heading,
                                                const mapping::MapSnapshot& map, std::string* reason) const;
+  // A goal beyond the local map is approached through a free point near the window's edge.
+  std::optional<Eigen::Vector3d> waypointTowards(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
+                                                 const mapping::MapSnapshot& map) const;
   void addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject, Trajectory* trajectory) const;
   void rebuildPlanners();
 
