@@ -5,11 +5,12 @@ ValueError naming the parameter, so the node stops at start instead of running m
 """
 
 import os
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..hpe.backends import BACKENDS
+from ..params import dataclass_from_params
 from .pipeline import PipelineConfig
 
 
@@ -63,16 +64,4 @@ class HpeNodeConfig:
     @classmethod
     def from_params(cls, params):
         """From the node's private parameters {name: value}; ValueError naming a bad one."""
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(params) - set(known))
-        if unknown:
-            raise ValueError(f"unknown parameter(s) {unknown}; known: {sorted(known)}")
-        values = {}
-        for name, value in params.items():
-            expected = dict if known[name].default_factory is not MISSING else type(known[name].default)
-            if expected is float and isinstance(value, int) and not isinstance(value, bool):
-                value = float(value)
-            if not isinstance(value, expected) or (expected is int and isinstance(value, bool)):
-                raise ValueError(f"parameter {name} must be a {expected.__name__}, got {value!r}")
-            values[name] = value
-        return cls(**values).validate()
+        return dataclass_from_params(cls, params).validate()

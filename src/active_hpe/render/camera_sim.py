@@ -4,11 +4,12 @@ camera_sim_node reads its private parameters into CameraSimConfig.from_params, b
 CameraSimulator and, every frame, hands it the camera pose and the latest person state.
 """
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..camera import PinholeCamera
+from ..params import dataclass_from_params
 from ..world import World, load_world
 from .depth_sensor import DEPTH_ENCODINGS, DepthSensor, DepthSensorConfig, encode_depth
 from .renderer import Renderer
@@ -69,19 +70,7 @@ class CameraSimConfig:
     @classmethod
     def from_params(cls, params):
         """From a {name: value} mapping (the node's private parameters); ValueError naming a bad one."""
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(params) - set(known))
-        if unknown:
-            raise ValueError(f"unknown parameter(s) {unknown}; known: {sorted(known)}")
-        values = {}
-        for name, value in params.items():
-            expected = type(known[name].default)
-            if expected is float and isinstance(value, int) and not isinstance(value, bool):
-                value = float(value)
-            if not isinstance(value, expected) or (expected is int and isinstance(value, bool)):
-                raise ValueError(f"parameter {name} must be a {expected.__name__}, got {value!r}")
-            values[name] = value
-        config = cls(**values)
+        config = dataclass_from_params(cls, params)
         config.validate()
         return config
 
