@@ -11,3 +11,12 @@ export VIRTUAL_ENV="$ACTIVE_HPE_VENV"
 export ROS_HOME="${ROS_HOME:-$ACTIVE_HPE_ROOT/.ros}"
 mkdir -p "$ROS_HOME"
 export PYTHONDONTWRITEBYTECODE=1
+
+# The path of one of the package's executables (a benchmark, a tool) after an incremental Release
+# build of the project: the same build the tests use, so no tool runs stale or differently built code.
+active_hpe_executable() {
+  mkdir -p "$ACTIVE_HPE_ROOT/log"
+  "$ACTIVE_HPE_ROOT/scripts/build" > "$ACTIVE_HPE_ROOT/log/executables_build.txt" 2>&1 ||
+    { echo "$1: the build failed, see log/executables_build.txt" >&2; return 1; }
+  echo "$ACTIVE_HPE_ROOT/build/active_hpe/devel/lib/active_hpe/$1"
+}
