@@ -48,6 +48,27 @@ visualization_msgs::Marker arrow(const Eigen::Vector3d& from, const Eigen::Vecto
   return m;
 }
 
+std_msgs::ColorRGBA colour(float red, float green) {
+  std_msgs::ColorRGBA c;
+  c.r = red;
+  c.g = green;
+  c.a = 1.0f;
+  return c;
+}
+
+// The arrow from a viewpoint to the subject, or a DELETE of the namespace's arrow when there is none.
+visualization_msgs::Marker viewpointArrow(const ViewpointCandidate* viewpoint, const Eigen::Vector3d& centre, double shaft,
+                                          const std_msgs::ColorRGBA& colour, const std::string& ns,
+                                          const std::string& frame_id, const ros::Time& stamp) {
+  if (viewpoint) return arrow(viewpoint->position, centre, shaft, colour, ns, 0, frame_id, stamp);
+  visualization_msgs::Marker none;
+  none.header.frame_id = frame_id;
+  none.header.stamp = stamp;
+  none.ns = ns;
+  none.action = visualization_msgs::Marker::DELETE;
+  return none;
+}
+
 }  // namespace
 
 visualization_msgs::MarkerArray perceptionFieldMarkers(const PerceptionField& field, const ViewpointDecision* decision,
@@ -64,28 +85,10 @@ visualization_msgs::MarkerArray perceptionFieldMarkers(const PerceptionField& fi
     markers.markers.push_back(arrow(tail, head, 0.04, goodToPoor((field.cellError(cell) - best) / span), "field", cell,
                                     frame_id, stamp));
   }
-  std_msgs::ColorRGBA green, yellow;
-  green.g = 1.0f;
-  green.a = 1.0f;
-  yellow.r = yellow.g = 1.0f;
-  yellow.a = 1.0f;
-  visualization_msgs::Marker chosen, second;
-  if (decision && decision->chosen) {
-    chosen = arrow(decision->chosen->position, centre, 0.1, green, "chosen_viewpoint", 0, frame_id, stamp);
-  } else {
-    chosen.header.frame_id = frame_id;
-    chosen.ns = "chosen_viewpoint";
-    chosen.action = visualization_msgs::Marker::DELETE;
-  }
-  if (decision && decision->second_best) {
-    second = arrow(decision->second_best->position, centre, 0.07, yellow, "second_viewpoint", 0, frame_id, stamp);
-  } else {
-    second.header.frame_id = frame_id;
-    second.ns = "second_viewpoint";
-    second.action = visualization_msgs::Marker::DELETE;
-  }
-  markers.markers.push_back(chosen);
-  markers.markers.push_back(second);
+  const ViewpointCandidate* chosen = decision && decision->chosen ? &*decision->chosen : nullptr;
+  const ViewpointCandidate* second = decision && decision->second_best ? &*decision->second_best : nullptr;
+  markers.markers.push_back(viewpointArrow(chosen, centre, 0.1, colour(0.0f, 1.0f), "chosen_viewpoint", frame_id, stamp));
+  markers.markers.push_back(viewpointArrow(second, centre, 0.07, colour(1.0f, 1.0f), "second_viewpoint", frame_id, stamp));
   return markers;
 }
 
