@@ -7,7 +7,7 @@ model:
   dropout: 0.0                         # after every hidden layer, training only
 training:
   max_epochs: 300
-  patience: 25
+  patience: 15
   batch_size: 256
   learning_rate: 0.001
   weight_decay: 0.00001

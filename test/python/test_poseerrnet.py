@@ -11,7 +11,7 @@ from active_hpe.poseerrnet import PoseErrNetRuntime
 from active_hpe.poseerrnet.evaluation import evaluate
 from active_hpe.poseerrnet.export import export_onnx
 from active_hpe.poseerrnet.features import NUM_FEATURES, skeleton_features
-from active_hpe.poseerrnet.model import ModelConfig, PoseErrNet
+from active_hpe.poseerrnet.model import ModelConfig, PoseErrNet, set_input_standardization
 from active_hpe.poseerrnet.samples import Samples, build_samples, split_pose_ids
 from active_hpe.poseerrnet.synthetic import synthetic_pose_set
 from active_hpe.poseerrnet.training import TrainConfig, mean_loss, predict, train
@@ -88,6 +88,22 @@ def test_model_has_4_encoder_and_4_decoder_layers():
         ModelConfig(encoder_widths=(8, 8)).validate()
     with pytest.raises(ValueError, match="patience"):
         TrainConfig(patience=0).validate()
+
+
+def test_input_standardization_is_part_of_the_model():
+    torch.manual_seed(0)
+    features = torch.randn(200, NUM_FEATURES) * torch.linspace(0.01, 3.0, NUM_FEATURES) + 5.0
+    model = PoseErrNet((24, 3))
+    plain = model(features)
+    set_input_standardization(model, features)
+    assert torch.allclose(model.input_mean, features.mean(dim=0))
+    assert torch.all(model.input_scale >= 0.05)
+    # The net now sees standardised features: the same output as the plain net on them by hand.
+    by_hand = PoseErrNet((24, 3))
+    by_hand.load_state_dict({k: v for k, v in model.state_dict().items() if not k.startswith("input_")}, strict=False)
+    expected = by_hand((features - model.input_mean) / model.input_scale)
+    assert torch.allclose(model(features), expected, atol=1e-6)
+    assert not torch.allclose(model(features), plain, atol=1e-3)
 
 
 def test_training_beats_the_mean_map_baseline_on_its_validation_split(tiny):

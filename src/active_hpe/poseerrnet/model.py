@@ -30,7 +30,11 @@ class ModelConfig:
 
 
 class PoseErrNet(nn.Module):
-    """features (N, NUM_FEATURES) -> errors (N, A, E) in (0, 1)."""
+    """features (N, NUM_FEATURES) -> errors (N, A, E) in (0, 1).
+
+    The features are standardised inside the model (fixed buffers set from the training set by
+    set_input_standardization, so the exported ONNX carries them): the raw features mix coordinates
+    of spread ~0.5 with confidences that hardly vary, and without it the net stays at the mean map."""
 
     def __init__(self, grid_shape, config=None):
         super().__init__()
@@ -44,9 +48,12 @@ class PoseErrNet(nn.Module):
         self.decoder = nn.Sequential(*_dense_elu_layers(decoder_widths, dropout),
                                      nn.Linear(decoder_widths[-1], self.grid_shape[0] * self.grid_shape[1]),
                                      nn.Sigmoid())
+        self.register_buffer("input_mean", torch.zeros(NUM_FEATURES))
+        self.register_buffer("input_scale", torch.ones(NUM_FEATURES))
 
     def forward(self, features):
-        return self.decoder(self.encoder(features)).reshape(-1, *self.grid_shape)
+        standardized = (features - self.input_mean) / self.input_scale
+        return self.decoder(self.encoder(standardized)).reshape(-1, *self.grid_shape)
 
     def num_parameters(self):
         return sum(p.numel() for p in self.parameters())
@@ -59,6 +66,16 @@ def _dense_elu_layers(widths, dropout):
     for n_in, n_out in zip(widths[:-1], widths[1:]):
         layers += [nn.Linear(n_in, n_out), nn.ELU()] + ([nn.Dropout(dropout)] if dropout > 0 else [])
     return layers
+
+
+def set_input_standardization(model, features, min_scale=0.05):
+    """Sets the model's fixed input shift and scale to the features' mean and standard deviation.
+    min_scale keeps a feature that barely varies in training (the confidence of a keypoint BlazePose
+    always finds) from turning its small jitter into large inputs."""
+    features = torch.as_tensor(features, dtype=torch.float32)
+    with torch.no_grad():
+        model.input_mean.copy_(features.mean(dim=0))
+        model.input_scale.copy_(features.std(dim=0).clamp(min=min_scale))
 
 
 def set_output_bias(model, mean_map):

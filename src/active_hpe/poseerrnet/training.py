@@ -8,7 +8,7 @@ import numpy as np
 import torch
 
 from .features import CONFIDENCES, COORDINATES, mirror_features, mirror_maps
-from .model import PoseErrNet, set_output_bias
+from .model import PoseErrNet, set_input_standardization, set_output_bias
 
 
 @dataclass
@@ -117,6 +117,7 @@ def train(train_samples, val_samples, grid_shape, model_config=None, config=None
     model = PoseErrNet(grid_shape, model_config)
     mean_map = np.nanmean(train_samples.targets, axis=0)
     set_output_bias(model, mean_map)
+    set_input_standardization(model, train_samples.features)
     optimizer = torch.optim.Adam(model.parameters(), lr=config.learning_rate, weight_decay=config.weight_decay)
     x_all, y_all = train_samples.features, train_samples.targets
     if config.mirror:
