@@ -9,6 +9,8 @@
   <arg name="lockstep" default="true"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="seed" default="0"/>
+  <arg name="world_dir" default="$(find active_hpe)/config/worlds/dense"
+       doc="another seed of this world: scripts/generate_world --world dense --seed N --out DIR"/>
   <arg name="output_dir" default="$(env PWD)/output/dense_$(arg mode)"/>
   <include file="$(find active_hpe)/launch/world.launch" pass_all_args="true">
     <arg name="world" value="dense"/>

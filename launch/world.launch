@@ -39,11 +39,12 @@
   <include file="$(find active_hpe)/launch/camera.launch">
     <arg name="world_description" value="$(arg world_file)"/>
     <arg name="depth_noise" value="$(arg depth_noise)"/>
+    <arg name="seed" value="$(arg seed)"/>
   </include>
-  <param name="/camera_sim_node/seed" value="$(arg seed)"/>
-  <include file="$(find active_hpe)/launch/hpe.launch"/>
-  <!-- The acknowledgement that releases the simulator's clock in lockstep. -->
-  <param name="/hpe_node/frame_ack" value="$(arg lockstep)"/>
+  <!-- frame_ack: the acknowledgement that releases the simulator's clock in lockstep. -->
+  <include file="$(find active_hpe)/launch/hpe.launch">
+    <arg name="frame_ack" value="$(arg lockstep)"/>
+  </include>
 
   <include file="$(find active_hpe)/launch/mapping.launch">
     <arg name="prior_map" value="$(arg world_dir)/world.bt" if="$(arg prior_map)"/>
@@ -51,6 +52,7 @@
   <include file="$(find active_hpe)/launch/planner.launch">
     <arg name="mode" value="$(arg mode)"/>
   </include>
+  <param name="/planner/observed_space/enabled" value="true" unless="$(arg prior_map)"/>
 
   <node pkg="active_hpe" type="metrics_node" name="metrics_node" output="screen">
     <remap from="~ground_truth" to="/camera/gt_keypoints"/>

@@ -4,7 +4,10 @@
 Recorded with active_hpe.evaluation (the run recorder's own code) and checked: perception fields
 arrive and most are valid, the person is in the camera's view for most frames, the metrics node
 scores most of those frames and the HPE finds the person in most, and the drone never comes within
-the simulator's collision radius of the world's true trunks and canopies."""
+the simulator's collision radius of the world's true trunks and canopies.
+
+Parameters: ~duration (s of sim time), ~world_file (the world description the simulator flies in,
+for the true trunks), ~mode (the run's label; default the planner's /planner/mode)."""
 
 import time
 import unittest
@@ -25,6 +28,7 @@ class WorldClosedLoopTest(unittest.TestCase):
         self.duration = rospy.get_param("~duration")
         self.world = load_world(rospy.get_param("~world_file"))
         self.collision_radius = rospy.get_param("/quadrotor_sim/collision_radius", 0.25)
+        self.mode = rospy.get_param("~mode", rospy.get_param("/planner/mode", ""))
         self.recorder = RosRunRecorder()
 
     def wait_for_sim_time(self):
@@ -40,7 +44,7 @@ class WorldClosedLoopTest(unittest.TestCase):
 
     def test_closed_loop(self):
         self.wait_for_sim_time()
-        summary = summarize(self.recorder.snapshot(), self.world, self.collision_radius, mode="active")
+        summary = summarize(self.recorder.snapshot(), self.world, self.collision_radius, mode=self.mode)
         rospy.loginfo("world_check:\n%s", summary_markdown(summary))
         pose, flight, fields = summary["pose"], summary["flight"], summary["perception_fields"]
         self.assertGreater(fields["count"], 0.5 * pose["camera_frames"], "too few perception fields")

@@ -122,15 +122,17 @@ def load_scenario(path, world_path=None):
     return scenario
 
 
-def _wrap(angle):
+def wrap_angle(angle):
+    """The angle in [-pi, pi)."""
     return (angle + np.pi) % (2 * np.pi) - np.pi
 
 
 class HumanMotion:
-    def __init__(self, scenario):
+    def __init__(self, scenario, planner=None):
+        """planner: a RoutePlanner of the scenario's world and clearance to reuse (default: a new one)."""
         scenario.validate()
         self.scenario = scenario
-        self.planner = RoutePlanner(scenario.world, RouteConfig(clearance=scenario.clearance))
+        self.planner = planner or RoutePlanner(scenario.world, RouteConfig(clearance=scenario.clearance))
         rng = np.random.default_rng(scenario.seed)
         start = scenario.start or scenario.world.person_start or (0.0, 0.0, 0.0)
         position, heading = np.array(start[:2], dtype=np.float64), float(start[2])
@@ -201,7 +203,7 @@ class HumanMotion:
             following, following_heading = self._walk_state(step, min(local_t + dt, step.duration))
             span = max(min(local_t + dt, step.duration) - max(local_t - dt, 0.0), 1e-9)
             velocity = np.append((following - previous) / span, 0.0)
-            yaw_rate = _wrap(following_heading - previous_heading) / span
+            yaw_rate = wrap_angle(following_heading - previous_heading) / span
             speed_ratio = np.linalg.norm(velocity) / NOMINAL_SPEED
             stride = NOMINAL_STRIDE * np.clip(speed_ratio, 0.5, 1.3)
             phase = ((step.start_distance + self.scenario.speed * local_t) / stride) % 1.0

@@ -6,6 +6,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .body import default_body_model
+from .goal_walk import GoalDirectedMotion, GoalWalkConfig
 from .motion import HumanMotion
 from .poses import aim_pose
 
@@ -26,13 +27,18 @@ class HumanFrame:
 
 
 class HumanSimulator:
-    """Samples the scenario's motion, poses the body and places it in the world."""
+    """Samples the scenario's motion (or the walk to a goal given since), poses the body and places it
+    in the world."""
 
-    def __init__(self, scenario, body=None):
+    def __init__(self, scenario, body=None, goal_config=GoalWalkConfig()):
         self.body = body or default_body_model()
         self.shape = self.body.check_shape(scenario.body_shape)
-        self.motion = HumanMotion(scenario)
+        self.motion = GoalDirectedMotion(HumanMotion(scenario), goal_config)
         self.appearance_seed = int(scenario.appearance_seed)
+
+    def set_goal(self, t, goal, heading=None):
+        """See GoalDirectedMotion.set_goal: the route (K, 2), or ValueError (nothing changes)."""
+        return self.motion.set_goal(t, goal, heading)
 
     def frame(self, t):
         sample = self.motion.sample(t)
