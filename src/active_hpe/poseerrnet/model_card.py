@@ -12,8 +12,10 @@ def _baseline_note(quality):
     """Says so when the net has not learnt more than the training set's mean map."""
     if quality["mse"] < 0.95 * quality["mean_map_mse"]:
         return ""
-    return ("\n**Not better than the mean map yet:** the map's MSE is within 5 % of the mean-map baseline's, so the "
-            "net adds little beyond the average error per camera-relative cell; it needs more poses.\n")
+    gain = 100.0 * (1.0 - quality["mse"] / quality["mean_map_mse"])
+    return (f"\n**Close to the mean map:** the map's MSE is {gain:.1f} % below the mean-map baseline's (less than 5 %), "
+            "so the net adds little beyond the average error per camera-relative cell. Check the best-view rows "
+            "against the mean map's before relying on the field.\n")
 
 
 def write_model_card(path, report, quality_markdown):
