@@ -22,6 +22,7 @@
 #include "active_hpe/mapping/map_snapshot.h"
 #include "active_hpe/mapping/occupancy_grid.h"
 #include "active_hpe/sim/forest_world.h"
+#include "../../test/mapping/grid_config.h"
 
 using active_hpe::mapping::DepthProjector;
 using active_hpe::mapping::DepthProjectorConfig;
@@ -70,10 +71,7 @@ void report(const std::string& name, std::vector<double> ms) {
 // cell of a trunk, or below the ground.
 OccupancyGrid forestGrid(const active_hpe::sim::ForestWorld& forest, double resolution, const Vector3d& window_size,
                          const Vector3d& centre) {
-  OccupancyGridConfig config;
-  config.resolution = resolution;
-  config.window_size = window_size;
-  OccupancyGrid grid(config);
+  OccupancyGrid grid(active_hpe::mapping::test_support::gridConfig(resolution, window_size));
   grid.moveWindowTo(centre);
   const Vector3i lo = grid.windowOrigin(), hi = lo + grid.windowCells();
   for (int x = lo.x(); x < hi.x(); ++x)

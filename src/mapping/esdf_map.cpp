@@ -12,15 +12,16 @@
 namespace active_hpe::mapping {
 namespace {
 
-// One column of the field from its two squared distances: one of them is 0, the cell's own kind
-// (so an occupied cell is one at 0 from the nearest occupied centre); kFarSquared is clamped to the
-// table's last entry. Vectorises (gathers) in the AVX2 clone.
-__attribute__((target_clones("avx2", "default"))) void combineColumn(const std::int32_t* __restrict squared_occupied,
-                                                                      const std::int32_t* __restrict squared_free,
+// One column of the field from its signed squared distances (+ free, - occupied): the table holds
+// free cells at 2 s, occupied ones at 2 s + 1; kFarSquared is clamped to its last entry. Vectorises
+// in the AVX2 clone (the table lookups stay one load per lane).
+__attribute__((target_clones("avx2", "default"))) void combineColumn(const std::int32_t* __restrict signed_squared,
                                                                       int nz, const float* __restrict table, int last,
                                                                       float* __restrict out) {
-  for (int z = 0; z < nz; ++z)
-    out[z] = table[2 * std::min(squared_occupied[z] + squared_free[z], last) + (squared_occupied[z] == 0)];
+  for (int z = 0; z < nz; ++z) {
+    const std::int32_t v = signed_squared[z];
+    out[z] = table[2 * std::min(v < 0 ? -v : v, last) + (v < 0)];
+  }
 }
 
 }  // namespace
@@ -47,33 +48,28 @@ void EsdfMap::update(const OccupancyGrid& grid) {
   if (!*transform_) *transform_ = std::make_shared<detail::SquaredDistanceTransform>();
   detail::SquaredDistanceTransform& transform = **transform_;
 
-  // Working layout: z padded to whole blocks of lanes; the padding holds 0 in both transforms (a
-  // constant lane is final and never raises its neighbours' bound).
+  // Working layout: z padded to whole blocks of lanes; the padding holds 0 (a constant lane is final
+  // and never raises its block's bound).
   const int padded_nz = (nz + detail::kLanes - 1) / detail::kLanes * detail::kLanes;
   const size_t padded_plane = static_cast<size_t>(ny) * padded_nz;
-  std::vector<std::int32_t>& to_occupied = *squared_to_occupied_;
-  std::vector<std::int32_t>& to_free = *squared_to_free_;
-  to_occupied.resize(nx * padded_plane);
-  to_free.resize(nx * padded_plane);
+  std::vector<std::int32_t>& signed_squared = *signed_squared_;
+  signed_squared.resize(nx * padded_plane);
   // z and y per x-plane, while the plane is in cache; then x, combined into distances tile by tile.
   for (int x = 0; x < nx; ++x) {
-    detail::transformZ(occupancy.data() + static_cast<size_t>(x) * ny * nz, ny, nz, padded_nz,
-                       to_occupied.data() + x * padded_plane, to_free.data() + x * padded_plane);
-    transform.transformAxis(to_occupied.data() + x * padded_plane, ny, padded_nz);
-    transform.transformAxis(to_free.data() + x * padded_plane, ny, padded_nz);
+    std::int32_t* plane = signed_squared.data() + x * padded_plane;
+    detail::transformZ(occupancy.data() + static_cast<size_t>(x) * ny * nz, ny, nz, padded_nz, plane);
+    transform.transformAxis(plane, ny, padded_nz);
   }
   const int max_squared = (nx - 1) * (nx - 1) + (ny - 1) * (ny - 1) + (nz - 1) * (nz - 1);
   const float* table = distanceTable(max_squared).values.data();
   transform.finishAxis(
-      to_occupied.data(), to_free.data(), nx, padded_plane, padded_nz,
-      [&](size_t first, size_t width, const std::int32_t* squared_occupied, const std::int32_t* squared_free) {
+      signed_squared.data(), nx, padded_plane, padded_nz, [&](size_t first, size_t width, const std::int32_t* tile) {
         const int first_y = static_cast<int>(first / padded_nz);
         for (int x = 0; x < nx; ++x)
           for (int y = first_y; y < first_y + static_cast<int>(width / padded_nz); ++y) {
             const size_t cell = (static_cast<size_t>(x) * ny + y) * nz;
             const size_t lane = x * width + static_cast<size_t>(y - first_y) * padded_nz;
-            combineColumn(squared_occupied + lane, squared_free + lane, nz, table, max_squared + 1,
-                          distances_.data() + cell);
+            combineColumn(tile + lane, nz, table, max_squared + 1, distances_.data() + cell);
           }
       });
 }

@@ -3,8 +3,11 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "active_hpe/mapping/esdf_map.h"
+#include "grid_config.h"
 
 using active_hpe::mapping::EsdfConfig;
 using active_hpe::mapping::EsdfMap;
@@ -16,11 +19,7 @@ using Eigen::Vector3i;
 namespace {
 
 OccupancyGridConfig gridConfig(const Vector3d& window_size = Vector3d(1.4, 1.1, 0.8)) {  // 14 x 11 x 8 cells
-  OccupancyGridConfig config;
-  config.resolution = 0.1;
-  config.window_size = window_size;
-  config.inflation_radius = 0.0;
-  return config;
+  return active_hpe::mapping::test_support::gridConfig(0.1, window_size, 0.0);
 }
 
 // A random map in a window moved off the origin, so that the grid's ring buffer is wrapped.
@@ -98,6 +97,31 @@ TEST(EsdfMap, EqualsBruteForceOnWindowsOfAnyHeight) {
   expectEqualsBruteForce(randomGrid(11, 0.05, 0.1, Vector3d(1.2, 0.9, 0.5)), false);   // 5 cells
   expectEqualsBruteForce(randomGrid(12, 0.03, 0.1, Vector3d(1.0, 1.3, 1.1)), false);   // 11 cells
   expectEqualsBruteForce(randomGrid(13, 0.3, 0.0, Vector3d(0.7, 0.6, 1.7)), false);    // 17 cells, dense
+}
+
+TEST(EsdfMap, EqualsBruteForceOnPillarsStandingOnTheGround) {
+  // The benchmark's forest in small: long vertical runs, and sources shared by every lane of a block.
+  OccupancyGrid grid(gridConfig(Vector3d(2.4, 2.0, 1.1)));  // 24 x 20 x 11 cells
+  grid.moveWindowTo(Vector3d(0.43, -0.27, 0.18));
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Vector3d lo_corner = grid.windowMinCorner(), span = grid.windowMaxCorner() - lo_corner;
+  std::vector<std::pair<Eigen::Vector2d, double>> pillars(5);  // centre, radius
+  for (auto& [centre, radius] : pillars) {
+    centre = lo_corner.head<2>() + span.head<2>().cwiseProduct(Eigen::Vector2d(unit(rng), unit(rng)));
+    radius = 0.1 + 0.2 * unit(rng);
+  }
+  const Vector3i lo = grid.windowOrigin(), hi = lo + grid.windowCells();
+  for (int x = lo.x(); x < hi.x(); ++x)
+    for (int y = lo.y(); y < hi.y(); ++y)
+      for (int z = lo.z(); z < hi.z(); ++z) {
+        const Vector3d c = grid.cellCentre(Vector3i(x, y, z));
+        bool occupied = c.z() < -0.1;  // the ground
+        for (const auto& [centre, radius] : pillars) occupied |= (c.head<2>() - centre).norm() <= radius;
+        if (occupied) grid.setOccupied(c);
+        else grid.setFree(c);
+      }
+  expectEqualsBruteForce(grid, false);
 }
 
 TEST(EsdfMap, AWindowWithoutFreeCellsIsDeepInside) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "active_hpe/mapping/octomap_io.h"
+#include "grid_config.h"
 
 using active_hpe::mapping::insertOctree;
 using active_hpe::mapping::OccupancyGrid;
@@ -18,10 +19,7 @@ using Eigen::Vector3i;
 namespace {
 
 OccupancyGridConfig config() {
-  OccupancyGridConfig c;
-  c.resolution = 0.1;
-  c.window_size = Vector3d(3.0, 2.0, 1.5);
-  return c;
+  return active_hpe::mapping::test_support::gridConfig(0.1, Vector3d(3.0, 2.0, 1.5));
 }
 
 std::string temporaryPath(const std::string& name) {

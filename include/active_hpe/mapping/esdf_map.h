@@ -67,7 +67,8 @@ class EsdfMap {
   Eigen::Vector3i window_cells_ = Eigen::Vector3i::Zero();
   std::vector<float> distances_;  // window order, like OccupancyGrid::copyOccupancy
   ScratchSpace<std::vector<std::uint8_t>> occupancy_;
-  ScratchSpace<std::vector<std::int32_t>> squared_to_occupied_, squared_to_free_;
+  // Signed squared distances in cells (see src/mapping/distance_transform.h), z padded.
+  ScratchSpace<std::vector<std::int32_t>> signed_squared_;
   ScratchSpace<std::shared_ptr<detail::SquaredDistanceTransform>> transform_;
 
   // The clamped signed distance of every squared cell distance s <= max_squared (and of "none in the
