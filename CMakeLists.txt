@@ -11,6 +11,18 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 
 option(ACTIVE_HPE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of test/fuzz (scripts/fuzz): clang only; everything is instrumented for
+# coverage and built with the sanitizers, so a fuzzer stops at the first memory error or UB.
+option(ACTIVE_HPE_FUZZ "Build the libFuzzer targets (target active_hpe_fuzzers; needs clang)" OFF)
+if(ACTIVE_HPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ACTIVE_HPE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(ACTIVE_HPE_SANITIZE ON)
+  # -march=native: the fuzzers run where they are built, and clang will not pass the ESDF's 8-lane
+  # vectors between functions without AVX.
+  add_compile_options(-fsanitize=fuzzer-no-link -march=native)
+endif()
 if(ACTIVE_HPE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -58,6 +70,9 @@ set(ACTIVE_HPE_MODULES "sim;mapping;planning;control" CACHE STRING "C++ modules 
 foreach(module ${ACTIVE_HPE_MODULES})
   add_subdirectory(src/${module})
 endforeach()
+if(ACTIVE_HPE_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()
 
 # rospy nodes: every scripts/*_node.
 file(GLOB PYTHON_NODES ${PROJECT_SOURCE_DIR}/scripts/*_node)

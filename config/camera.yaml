@@ -1,15 +1,25 @@
-# camera_sim_node: a D435-like RGB-D camera (colour + aligned depth) rendered on CPU at sim time.
+# camera_sim_node: a D435-like RGB-D camera (colour + depth) rendered on CPU at sim time.
 # Every key is a private parameter of the node (active_hpe.render.camera_sim.CameraSimConfig);
 # unknown keys are rejected at start.
 
-# Intrinsics of the colour stream at 640x480 (a D435 colour camera: 69 x 42 deg; the depth image is
-# aligned to it, same intrinsics). A wider lens leaves a person 4.5 m away too small for BlazePose.
+# Intrinsics of the colour stream at 640x480 (a D435 colour camera: 69 x 42 deg). A wider lens leaves
+# a person 4.5 m away too small for BlazePose.
 width: 640
 height: 480
 fx: 615.0
 fy: 615.0
 cx: 319.5
 cy: 239.5
+
+# The depth stream's own intrinsics; depth_width 0: aligned to the colour image (same intrinsics).
+# world.launch gives the D435's depth imager (87 x 58 deg, 424 x 240) with prior_map:=false, where the
+# map comes from depth alone and must see beside the flight path.
+depth_width: 0
+depth_height: 0
+depth_fx: 0.0
+depth_fy: 0.0
+depth_cx: 0.0
+depth_cy: 0.0
 
 rate: 15.0                      # Hz of sim time (the paper runs perception at 15 Hz)
 frame_id: camera                # the optical frame (z forward, x right, y down) of the simulator's gimbal

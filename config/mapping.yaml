@@ -6,7 +6,10 @@ map_name: local_map             # MapRegistry name: the planner nodelet reads th
 
 # OccupancyGridConfig
 resolution: 0.2                 # m
-window_size: [10.0, 10.0, 4.0]  # m, centred on the camera, moves with it (ring buffer)
+window_size: [16.0, 16.0, 4.0]  # m, centred on the camera, moves with it (ring buffer); wider than the
+                                #   paper's 10 x 10 so that what the camera sees beyond the person (up to
+                                #   max_range) stays known: the far side of the orbit the drone flies
+                                #   around the person, 8.5 m away
 probability_hit: 0.70
 probability_miss: 0.35
 clamp_min: 0.12
@@ -14,11 +17,14 @@ clamp_max: 0.97
 occupancy_threshold: 0.80
 inflation_radius: 0.3           # m, isInflatedOccupied (planner front end)
 merge_rays_by_end_cell: true    # one ray per end cell and frame (much faster, covers the frustum)
+sensor_clear_radius: 0.4        # m around the camera marked free: the drone occupies it (arms and propellers
+                                #   reach ~0.38 m from its centre), and the camera never sees its own flanks
 
 # DepthProjectorConfig
 skip_pixel: 2
 min_range: 0.2                  # m
-max_range: 5.0                  # m: farther returns only clear free space up to here
+max_range: 8.0                  # m: farther returns only clear free space up to here (a D435 is usable to
+                                #   about 8 m; the camera stops at 10 m)
 clear_no_return: false          # true: pixels without a return clear free space up to max_range
 
 # EsdfConfig

@@ -14,6 +14,14 @@ optimizer:
   lambda_p: 2.0              # weight of J_pose (active mode only)
   safety_margin: 0.7         # m: rho of the collision penalty
   min_clearance: 0.4         # m of ESDF: a trajectory closer than this to an obstacle is refused
+retiming:                    # time re-allocation along the path (src/planning path_retiming.h)
+  normal_acceleration_share: 0.8  # of max_acceleration that turning may take; the rest speeds up / brakes
+  limit_margin: 0.9          # the speed profile aims at this fraction of both limits
+observed_space:              # commit only to what the depth camera has observed (observed_space.h)
+  enabled: false             # true: every trajectory can stop before unobserved space; world.launch sets
+                             #   it with prior_map:=false (the map from depth alone)
+  body_radius: 0.3           # m: the tube around the path that must have been observed
+  stop_margin: 0.2           # m between the planned stop and the first unobserved point
 field:                       # the preferred band of viewing distances from the subject's pelvis
   min_distance: 3.5
   max_distance: 5.0

@@ -52,7 +52,17 @@
   <include file="$(find active_hpe)/launch/planner.launch">
     <arg name="mode" value="$(arg mode)"/>
   </include>
+  <!-- From depth alone: trajectories stop before unobserved space and keep 5 cm more clearance (the map
+       holds only the trunks' visible surfaces, at cell accuracy), and the depth stream is the D435's
+       depth imager (87 x 58 deg at 424 x 240), wider than the colour camera. -->
   <param name="/planner/observed_space/enabled" value="true" unless="$(arg prior_map)"/>
+  <param name="/planner/optimizer/min_clearance" value="0.45" unless="$(arg prior_map)"/>
+  <param name="/camera_sim_node/depth_width" value="424" unless="$(arg prior_map)"/>
+  <param name="/camera_sim_node/depth_height" value="240" unless="$(arg prior_map)"/>
+  <param name="/camera_sim_node/depth_fx" value="223.4" unless="$(arg prior_map)"/>
+  <param name="/camera_sim_node/depth_fy" value="223.4" unless="$(arg prior_map)"/>
+  <param name="/camera_sim_node/depth_cx" value="211.5" unless="$(arg prior_map)"/>
+  <param name="/camera_sim_node/depth_cy" value="119.5" unless="$(arg prior_map)"/>
 
   <node pkg="active_hpe" type="metrics_node" name="metrics_node" output="screen">
     <remap from="~ground_truth" to="/camera/gt_keypoints"/>

@@ -19,6 +19,9 @@ class PinholeCamera:
         for name in ("width", "height", "fx", "fy"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"PinholeCamera.{name} must be > 0, got {getattr(self, name)}")
+        for name in ("fx", "fy", "cx", "cy"):
+            if not np.isfinite(getattr(self, name)):
+                raise ValueError(f"PinholeCamera.{name} must be finite, got {getattr(self, name)}")
 
     @property
     def matrix(self):

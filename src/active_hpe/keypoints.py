@@ -40,6 +40,6 @@ def with_neck(coco_xy, coco_confidence):
 
 
 def missing_mask(xy, confidence):
-    """True where a keypoint is missing: confidence 0 or a non-finite coordinate."""
+    """True where a keypoint is missing: confidence 0 (or NaN) or a non-finite coordinate."""
     xy = np.asarray(xy, dtype=np.float64)
-    return (np.asarray(confidence) <= 0) | ~np.all(np.isfinite(xy), axis=-1)
+    return ~(np.asarray(confidence) > 0) | ~np.all(np.isfinite(xy), axis=-1)

@@ -46,17 +46,21 @@ def normalize(xy, confidence):
         return None, NormalizationStatus.MISSING_NECK
     if missing[LEFT_HIP] or missing[RIGHT_HIP]:
         return None, NormalizationStatus.MISSING_HIP
-    mid_hip = 0.5 * (xy[LEFT_HIP] + xy[RIGHT_HIP])
-    spine = xy[NECK] - mid_hip
-    length = float(np.hypot(*spine))
-    if not length > MIN_SPINE_PX:
+    # Coordinates so large that the arithmetic overflows give a non-finite spine or result: degenerate.
+    with np.errstate(over="ignore", invalid="ignore"):
+        mid_hip = 0.5 * (xy[LEFT_HIP] + xy[RIGHT_HIP])
+        spine = xy[NECK] - mid_hip
+        length = float(np.hypot(*spine))
+        if not (length > MIN_SPINE_PX and np.isfinite(length)):
+            return None, NormalizationStatus.DEGENERATE_SPINE
+        # The rotation taking the spine's direction u onto SPINE_DIRECTION d: R = [[c, -s], [s, c]] with
+        # c = u.d and s = u x d; scaled by SPINE_LENGTH / length in the same matrix.
+        u = spine / length
+        d = SPINE_DIRECTION
+        c, s = float(u @ d), float(u[0] * d[1] - u[1] * d[0])
+        similarity = (SPINE_LENGTH / length) * np.array([[c, -s], [s, c]])
+        normalized = (xy - (mid_hip + 0.5 * spine)) @ similarity.T + SPINE_CENTER
+    if not np.all(np.isfinite(normalized[~missing])):
         return None, NormalizationStatus.DEGENERATE_SPINE
-    # The rotation taking the spine's direction u onto SPINE_DIRECTION d: R = [[c, -s], [s, c]] with
-    # c = u.d and s = u x d; scaled by SPINE_LENGTH / length in the same matrix.
-    u = spine / length
-    d = SPINE_DIRECTION
-    c, s = float(u @ d), float(u[0] * d[1] - u[1] * d[0])
-    similarity = (SPINE_LENGTH / length) * np.array([[c, -s], [s, c]])
-    normalized = (xy - (mid_hip + 0.5 * spine)) @ similarity.T + SPINE_CENTER
     normalized[missing] = np.nan
     return normalized, NormalizationStatus.OK

@@ -4,7 +4,7 @@ import numpy as np
 
 from active_hpe.msg import Keypoints2D
 
-from .keypoints import NUM_KEYPOINTS
+from .keypoints import NUM_KEYPOINTS, missing_mask
 
 
 def keypoints_to_numpy(msg):
@@ -30,8 +30,8 @@ def keypoints_from_numpy(header, width, height, source, xy, confidence, visibili
         raise ValueError(f"expected ({NUM_KEYPOINTS}, 2) pixels and ({NUM_KEYPOINTS},) confidences, "
                          f"got {xy.shape} and {confidence.shape}")
     msg = Keypoints2D(header=header, image_width=width, image_height=height, source=source)
-    msg.person_detected = bool(np.any(confidence > 0))
-    missing = (confidence <= 0) | ~np.all(np.isfinite(xy), axis=1)
+    missing = missing_mask(xy, confidence)
+    msg.person_detected = bool(np.any(~missing))
     msg.x = np.where(missing, np.nan, xy[:, 0]).tolist()
     msg.y = np.where(missing, np.nan, xy[:, 1]).tolist()
     msg.confidence = np.where(missing, 0.0, np.clip(confidence, 0.0, 1.0)).tolist()

@@ -5,14 +5,16 @@
 #include <ros/node_handle.h>
 
 #include "active_hpe/control/trajectory_server.h"
+#include "active_hpe/ros/param_reader.h"
 
 namespace active_hpe::control {
 
 inline TrajectoryServerConfig trajectoryServerConfigFromRos(const ros::NodeHandle& nh) {
   TrajectoryServerConfig config;
-  nh.param("heartbeat_timeout", config.heartbeat_timeout, config.heartbeat_timeout);
-  nh.param("max_yaw_rate", config.max_yaw_rate, config.max_yaw_rate);
-  nh.param("command_rate", config.command_rate, config.command_rate);
+  const ParamReader p(nh);
+  p.read("heartbeat_timeout", config.heartbeat_timeout);
+  p.read("max_yaw_rate", config.max_yaw_rate);
+  p.read("command_rate", config.command_rate);
   config.validate();  // throws std::invalid_argument naming the field (= the parameter)
   return config;
 }

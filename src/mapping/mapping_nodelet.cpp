@@ -84,6 +84,14 @@ class MappingNodelet : public nodelet::Nodelet {
   }
 
   void cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& msg) {
+    // Sim time jumped back (a restarted simulator): the queued images wait for transforms of the old
+    // clock that will never come (tf2's listener clears its own buffer).
+    const ros::Time now = ros::Time::now();
+    if (now < last_camera_info_time_) {
+      NODELET_WARN("mapping: sim time jumped back to %.2f s: dropping the queued depth images", now.toSec());
+      depth_filter_->clear();
+    }
+    last_camera_info_time_ = now;
     PinholeCamera camera;
     camera.width = static_cast<int>(msg->width);
     camera.height = static_cast<int>(msg->height);
@@ -244,6 +252,7 @@ class MappingNodelet : public nodelet::Nodelet {
 
   std::mutex camera_mutex_;
   std::optional<PinholeCamera> camera_;
+  ros::Time last_camera_info_time_;
   std::mutex snapshot_mutex_;
   std::shared_ptr<const MapSnapshot> latest_;
 

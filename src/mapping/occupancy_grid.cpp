@@ -105,6 +105,9 @@ void OccupancyGridConfig::validate() const {
   if (!(clamp_min < occupancy_threshold && occupancy_threshold <= clamp_max))
     throw std::invalid_argument("OccupancyGridConfig.occupancy_threshold must lie in (clamp_min, clamp_max], got " +
                                 std::to_string(occupancy_threshold));
+  if (!(sensor_clear_radius >= 0.0 && sensor_clear_radius <= 16.0 * resolution))
+    throw std::invalid_argument("OccupancyGridConfig.sensor_clear_radius must be in [0, 16 * resolution], got " +
+                                std::to_string(sensor_clear_radius));
   // The inflation count of a cell is 16 bits: at most ~17000 cells in a sphere of 16 cells radius.
   if (!(inflation_radius >= 0.0 && inflation_radius <= 16.0 * resolution))
     throw std::invalid_argument("OccupancyGridConfig.inflation_radius must be in [0, 16 * resolution], got " +
@@ -189,6 +192,12 @@ bool OccupancyGrid::isInflatedOccupied(const Eigen::Vector3d& p) const {
 
 bool OccupancyGrid::isUnknown(const Eigen::Vector3d& p) const { return !p.allFinite() || isUnknownCell(globalIndex(p)); }
 
+bool OccupancyGrid::isObservedFree(const Eigen::Vector3d& p) const {
+  if (!inWindow(p)) return false;
+  const float l = log_odds_[storageIndex(globalIndex(p) - window_origin_)];
+  return l != kUnknown && l < 0.0f;
+}
+
 std::optional<double> OccupancyGrid::occupancyProbability(const Eigen::Vector3d& p) const {
   if (!inWindow(p)) return std::nullopt;
   const float l = log_odds_[storageIndex(globalIndex(p) - window_origin_)];
@@ -264,6 +273,7 @@ void OccupancyGrid::integrate(const Eigen::Vector3d& sensor_origin, const std::v
     if (p.allFinite()) traceRay(sensor_origin, sensor_cell, sensor_inside, p, true);
   for (const Eigen::Vector3d& p : free_ray_ends)
     if (p.allFinite()) traceRay(sensor_origin, sensor_cell, sensor_inside, p, false);
+  clearAroundSensor(sensor_origin);
 
   for (int index : scan.miss_cells)
     if (scan.hit_stamp[index] != scan.number) updateLogOdds(index, log_odds_miss_);
@@ -334,13 +344,7 @@ void OccupancyGrid::traceRay(const Eigen::Vector3d& sensor_origin, const Eigen::
   for (int i = 0; i < max_steps; ++i) {
     const Eigen::Vector3i w = cell - window_origin_;
     const bool inside = (w.array() >= 0).all() && (w.array() < window_cells_.array()).all();
-    if (inside && !(i == 0 && skip_end_cell)) {
-      const int index = storageIndex(w);
-      if (scan.ray_stamp[index] != scan.number) {
-        scan.ray_stamp[index] = scan.number;
-        scan.miss_cells.push_back(index);
-      }
-    }
+    if (inside && !(i == 0 && skip_end_cell)) addMiss(storageIndex(w));
     if (cell == last) return;
     int axis = 0;
     if (t_max[1] < t_max[axis]) axis = 1;
@@ -348,6 +352,23 @@ void OccupancyGrid::traceRay(const Eigen::Vector3d& sensor_origin, const Eigen::
     cell[axis] += step[axis];
     t_max[axis] += t_delta[axis];
   }
+}
+
+void OccupancyGrid::addMiss(int storage_index) {
+  Scan& scan = *scan_;
+  if (scan.ray_stamp[storage_index] == scan.number) return;
+  scan.ray_stamp[storage_index] = scan.number;
+  scan.miss_cells.push_back(storage_index);
+}
+
+void OccupancyGrid::clearAroundSensor(const Eigen::Vector3d& sensor_origin) {
+  const double radius = config_.sensor_clear_radius;
+  if (radius <= 0.0) return;
+  const Eigen::Vector3i lo = globalIndex(sensor_origin.array() - radius);
+  const Eigen::Vector3i hi = globalIndex(sensor_origin.array() + radius) + Eigen::Vector3i::Ones();
+  forEachCellInBox(lo, hi, [&](const Eigen::Vector3i& g) {
+    if (inWindowCell(g) && (cellCentre(g) - sensor_origin).norm() <= radius) addMiss(storageIndex(g - window_origin_));
+  });
 }
 
 void OccupancyGrid::forEachKnownCellLeaving(const Eigen::Vector3d& centre,

@@ -1,15 +1,18 @@
 #include "ros_params.h"
 
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
+
+#include "active_hpe/ros/param_reader.h"
 
 namespace active_hpe::mapping {
 namespace {
 
 template <typename T>
 void read(const ros::NodeHandle& nh, const std::string& name, T* value) {
-  nh.param(name, *value, *value);
+  ParamReader(nh).read(name, *value);
 }
 
 // The Configs name their fields; say which ROS parameter that is.
@@ -40,6 +43,7 @@ MappingNodeConfig readMappingParameters(const ros::NodeHandle& nh) {
   read(nh, "occupancy_threshold", &g.occupancy_threshold);
   read(nh, "inflation_radius", &g.inflation_radius);
   read(nh, "merge_rays_by_end_cell", &g.merge_rays_by_end_cell);
+  read(nh, "sensor_clear_radius", &g.sensor_clear_radius);
 
   DepthProjectorConfig& p = c.projector;
   read(nh, "skip_pixel", &p.skip_pixel);
@@ -65,6 +69,8 @@ MappingNodeConfig readMappingParameters(const ros::NodeHandle& nh) {
   if (c.map_name.empty()) throw std::invalid_argument("parameter " + nh.resolveName("map_name") + " is empty");
   if (!(c.visualization_rate >= 0.0 && std::isfinite(c.visualization_rate)))
     throw std::invalid_argument("parameter " + nh.resolveName("visualization_rate") + " must be >= 0 (0: off)");
+  if (!c.prior_map.empty() && !std::ifstream(c.prior_map))
+    throw std::invalid_argument("parameter " + nh.resolveName("prior_map") + " names no readable file: " + c.prior_map);
   if (!std::isfinite(c.esdf_slice_height))
     throw std::invalid_argument("parameter " + nh.resolveName("esdf_slice_height") + " must be finite");
   return c;

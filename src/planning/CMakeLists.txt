@@ -5,6 +5,9 @@ add_library(active_hpe_planning
   bspline_cost_terms.cpp
   bspline_optimizer.cpp
   trajectory_clearance.cpp
+  sampled_path.cpp
+  path_retiming.cpp
+  observed_space.cpp
   double_integrator_obvp.cpp
   kinodynamic_astar.cpp
   trajectory_planner.cpp
@@ -37,7 +40,8 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name uniform_bspline bspline_cost_terms bspline_optimizer kinodynamic_astar trajectory_planner
-                    perception_field pesdf viewpoint_selector tracking_planner planner_state_machine)
+                    perception_field pesdf viewpoint_selector tracking_planner planner_state_machine
+                    path_retiming observed_space)
     catkin_add_gtest(test_planning_${test_name} ${PROJECT_SOURCE_DIR}/test/planning/test_${test_name}.cpp)
     target_link_libraries(test_planning_${test_name} active_hpe_planning GTest::gtest_main)
   endforeach()

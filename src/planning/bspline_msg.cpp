@@ -5,9 +5,20 @@
 namespace active_hpe::planning {
 namespace {
 
+// Found by fuzzing: a shorter knot span makes t / span overflow when the spline is evaluated, and
+// larger control points (m, rad) overflow its derivatives (NaN velocities and yaw rates).
+constexpr double kMinKnotSpan = 1e-6;      // s
+constexpr double kMaxControlPoint = 1e6;   // m or rad
+
 bool allFinite(const std::vector<double>& values) {
   for (double v : values)
     if (!std::isfinite(v)) return false;
+  return true;
+}
+
+bool allWithinBounds(const std::vector<double>& values) {
+  for (double v : values)
+    if (!(std::abs(v) <= kMaxControlPoint)) return false;
   return true;
 }
 
@@ -15,8 +26,8 @@ bool allFinite(const std::vector<double>& values) {
 bool scalarSpline(const std::vector<double>& points, int degree, double dt, const char* name,
                   std::optional<UniformBspline>* spline, std::string* reason) {
   if (points.empty()) return true;
-  if (static_cast<int>(points.size()) <= degree || !(dt > 0.0) || !std::isfinite(dt) || !allFinite(points)) {
-    *reason = std::string(name) + ": need more than `order` finite control points and yaw_dt > 0";
+  if (static_cast<int>(points.size()) <= degree || !(dt >= kMinKnotSpan) || !std::isfinite(dt) || !allWithinBounds(points)) {
+    *reason = std::string(name) + ": need more than `order` control points within 1e6 rad and yaw_dt >= 1e-6 s";
     return false;
   }
   Eigen::MatrixXd control = Eigen::Map<const Eigen::RowVectorXd>(points.data(), static_cast<Eigen::Index>(points.size()));
@@ -39,8 +50,8 @@ std::optional<Trajectory> trajectoryFromMsg(const active_hpe::Bspline& msg, std:
   }
   const double span = msg.knots[1] - msg.knots[0];
   for (size_t i = 1; i < msg.knots.size(); ++i) {
-    if (!(span > 0.0) || std::abs(msg.knots[i] - msg.knots[i - 1] - span) > 1e-6 * std::max(1.0, span)) {
-      *reason = "the knot vector is not uniform and increasing";
+    if (!(span >= kMinKnotSpan) || std::abs(msg.knots[i] - msg.knots[i - 1] - span) > 1e-6 * std::max(1.0, span)) {
+      *reason = "the knot vector is not uniform and increasing by at least 1e-6 s";
       return std::nullopt;
     }
   }
@@ -48,8 +59,8 @@ std::optional<Trajectory> trajectoryFromMsg(const active_hpe::Bspline& msg, std:
   for (int i = 0; i < n_points; ++i) {
     control.col(i) << msg.pos_pts[i].x, msg.pos_pts[i].y, msg.pos_pts[i].z;
   }
-  if (!control.allFinite()) {
-    *reason = "non-finite position control points";
+  if (!(control.allFinite() && control.cwiseAbs().maxCoeff() <= kMaxControlPoint)) {
+    *reason = "position control points must be finite and within 1e6 m";
     return std::nullopt;
   }
   std::optional<UniformBspline> yaw, pitch;

@@ -21,7 +21,12 @@ struct ConstantAcceleration {
   Eigen::Vector3d p0, v0, a;
   double duration;
   Eigen::Vector3d position(double t) const { return p0 + t * (v0 + 0.5 * t * a); }
+  Eigen::Vector3d velocity(double t) const { return v0 + t * a; }
 };
+
+Eigen::Vector3d unitOrZero(const Eigen::Vector3d& v) {
+  return v.norm() > 1e-9 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero();
+}
 
 }  // namespace
 
@@ -41,6 +46,9 @@ void KinodynamicAstarConfig::validate() const {
   if (max_nodes < 1) throw std::invalid_argument("KinodynamicAstarConfig.max_nodes must be >= 1");
   requirePositive(check_spacing, "check_spacing");
   requirePositive(sample_interval, "sample_interval");
+  if (!(observed_radius >= 0.0) || !std::isfinite(observed_radius))
+    throw std::invalid_argument("KinodynamicAstarConfig.observed_radius must be finite and >= 0");
+  observed_space.validate();
 }
 
 const char* toString(AstarStatus status) {
@@ -74,8 +82,11 @@ KinodynamicAstar::KinodynamicAstar(const KinodynamicAstarConfig& config) : confi
   table_mask_ = table_size - 1;
 }
 
-bool KinodynamicAstar::isFree(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& p) const {
+bool KinodynamicAstar::isFree(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& p,
+                              const Eigen::Vector3d& direction) const {
   if (!grid.inWindow(p) || grid.isInflatedOccupied(p)) return false;
+  if (config_.observed_space.enabled && (p - start_).norm() <= config_.observed_radius)
+    return isObserved(grid, p, direction, start_, config_.observed_space, /*coarse=*/true);
   return config_.unknown_is_free || !grid.isUnknown(p);
 }
 
@@ -83,8 +94,10 @@ template <typename Segment>
 bool KinodynamicAstar::segmentIsFree(const mapping::OccupancyGrid& grid, const Segment& segment,
                                      double length_bound) const {
   const int steps = std::max(1, static_cast<int>(std::ceil(length_bound / config_.check_spacing)));
-  for (int k = 1; k <= steps; ++k)
-    if (!isFree(grid, segment.position(segment.duration * k / steps))) return false;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = segment.duration * k / steps;
+    if (!isFree(grid, segment.position(t), unitOrZero(segment.velocity(t)))) return false;
+  }
   return true;
 }
 
@@ -160,8 +173,11 @@ AstarResult KinodynamicAstar::search(const mapping::OccupancyGrid& grid, const E
   if (!start_position.allFinite() || !start_velocity.allFinite() || !goal_position.allFinite() ||
       !goal_velocity.allFinite())
     return buildResult(AstarStatus::kInvalidInput, -1, nullptr);
-  if (!isFree(grid, start_position)) return buildResult(AstarStatus::kStartInCollision, -1, nullptr);
-  if (!isFree(grid, goal_position)) return buildResult(AstarStatus::kGoalInCollision, -1, nullptr);
+  start_ = start_position;
+  if (!isFree(grid, start_position, unitOrZero(start_velocity)))
+    return buildResult(AstarStatus::kStartInCollision, -1, nullptr);
+  if (!isFree(grid, goal_position, unitOrZero(goal_velocity)))
+    return buildResult(AstarStatus::kGoalInCollision, -1, nullptr);
 
   if (++generation_ == 0) {  // wrapped: clear the table for real once every 2^32 searches
     std::fill(table_generation_.begin(), table_generation_.end(), 0);

@@ -101,10 +101,15 @@ double PerceptionField::errorAt(double relative_azimuth, double elevation, doubl
   return low + fv * (high - low);
 }
 
+double PerceptionField::errorAtOffset(double world_azimuth, double horizontal, double dz) const {
+  return errorAt(world_azimuth - camera_bearing_, std::atan2(dz, horizontal)) + bandPenalty(std::hypot(horizontal, dz));
+}
+
 double PerceptionField::error(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
   const Eigen::Vector3d d = x - centre_;
   const double horizontal_sq = d.x() * d.x() + d.y() * d.y();
   const double horizontal = std::sqrt(horizontal_sq);
+  if (!gradient) return errorAtOffset(std::atan2(d.y(), d.x()), horizontal, d.z());
   const double range_sq = horizontal_sq + d.z() * d.z();
   const double azimuth = std::atan2(d.y(), d.x()) - camera_bearing_;
   const double elevation = std::atan2(d.z(), horizontal);

@@ -1,5 +1,7 @@
 #include "active_hpe/planning/pesdf.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -35,16 +37,29 @@ double mergePerceptionAndDistance(double e, double d, const PEsdfConfig& config,
 PEsdf::PEsdf(const PEsdfConfig& config) : config_(config) { config_.validate(); }
 
 void PEsdf::rebuild(const mapping::EsdfMap& esdf, const PerceptionField& field) {
-  box_ = VoxelBox{esdf.resolution(), esdf.windowOrigin(), esdf.windowCells()};
+  const double reach = field.config().max_distance + config_.rho;
+  Eigen::Vector3i lo = esdf.windowOrigin(), hi = esdf.windowOrigin() + esdf.windowCells();
+  for (int a = 0; a < 2; ++a) {
+    lo[a] = std::max(lo[a], static_cast<int>(std::floor((field.centre()[a] - reach) / esdf.resolution())));
+    hi[a] = std::min(hi[a], static_cast<int>(std::ceil((field.centre()[a] + reach) / esdf.resolution())));
+    if (hi[a] - lo[a] < 2) {  // the field's centre far outside the window: its nearest edge
+      lo[a] = std::clamp(lo[a], esdf.windowOrigin()[a], esdf.windowOrigin()[a] + esdf.windowCells()[a] - 2);
+      hi[a] = lo[a] + 2;
+    }
+  }
+  box_ = VoxelBox{esdf.resolution(), lo, hi - lo};
   values_.resize(static_cast<size_t>(box_.cells.prod()));
   for (int x = 0; x < box_.cells.x(); ++x)
-    for (int y = 0; y < box_.cells.y(); ++y)
+    for (int y = 0; y < box_.cells.y(); ++y) {
+      const Eigen::Vector3d column = box_.cellCentre(x, y, 0) - field.centre();
+      const double azimuth = std::atan2(column.y(), column.x()), horizontal = column.head<2>().norm();
       for (int z = 0; z < box_.cells.z(); ++z) {
         const double distance = esdf.cellDistance(box_.origin + Eigen::Vector3i(x, y, z));
-        const double error = field.error(box_.cellCentre(x, y, z));
+        const double error = field.errorAtOffset(azimuth, horizontal, column.z() + z * box_.resolution);
         values_[box_.index(x, y, z)] =
             static_cast<float>(mergePerceptionAndDistance(error, distance, config_, nullptr, nullptr));
       }
+    }
 }
 
 double PEsdf::valueWithGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {

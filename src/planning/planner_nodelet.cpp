@@ -25,6 +25,7 @@
 #include "active_hpe/SetWeights.h"
 #include "active_hpe/mapping/map_snapshot.h"
 #include "active_hpe/planning/bspline_msg.h"
+#include "active_hpe/planning/observed_space.h"
 #include "active_hpe/planning/planner_state_machine.h"
 #include "active_hpe/planning/tracking_planner.h"
 #include "perception_markers.h"
@@ -140,6 +141,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   // ---- planning ----
   void onReplanTimer(const ros::TimerEvent&) {
     const ros::Time now = ros::Time::now();
+    if (now < last_replan_tick_) forgetTheOldClock(now);
+    last_replan_tick_ = now;
     heartbeat_pub_.publish(std_msgs::Empty());
     const auto map = mapping::MapRegistry::latest(node_config_.map_name);
     PlannerInputs inputs;
@@ -150,6 +153,18 @@ class PlannerNodelet : public nodelet::Nodelet {
     // Hovering because the subject was lost: hold (published on entry) until it is back.
     const bool subject_fresh = inputs.subject_age && *inputs.subject_age <= fsm_config_.subject_timeout;
     if (fsm_->shouldPlan() && map && subject_fresh) replan(now, *map);
+  }
+
+  // Sim time jumped back (a restarted simulator): the inputs' stamps and the executing trajectory belong
+  // to the old clock, and ages against the new one would make stale inputs look fresh.
+  void forgetTheOldClock(const ros::Time& now) {
+    NODELET_WARN("PlannerNodelet: sim time jumped back to %.2f s: dropping the inputs and the trajectory of the old clock",
+                 now.toSec());
+    vehicle_.reset();
+    odometry_stamp_.reset();
+    subject_.reset();
+    field_.reset();
+    executing_.reset();
   }
 
   void replan(const ros::Time& now, const mapping::MapSnapshot& map) {
@@ -219,11 +234,21 @@ class PlannerNodelet : public nodelet::Nodelet {
     if (!executing_ || !fsm_->shouldPlan()) return;
     const auto map = mapping::MapRegistry::latest(node_config_.map_name);
     const ros::Time now = ros::Time::now();
-    if (!map || !executingCollides(*map, now)) return;
-    NODELET_WARN_THROTTLE(1.0, "PlannerNodelet: the trajectory ahead comes closer than %.2f m to an obstacle: replanning",
-                          planner_->config().trajectory.optimizer.min_clearance);
+    if (!map || executingIsSafe(*map, now)) return;
+    NODELET_WARN_THROTTLE(1.0, "PlannerNodelet: the trajectory ahead comes closer than %.2f m to an obstacle or "
+                          "leaves the observed space: replanning", planner_->config().trajectory.optimizer.min_clearance);
     if (subject_) replan(now, *map);
-    if (executingCollides(*map, now)) publishHold(now);
+    if (!executingIsSafe(*map, now)) publishHold(now);
+  }
+
+  // Whether the rest of the executing trajectory keeps the clearance the optimizer demands and, when
+  // the planner only commits to observed space, stays in it (cells can be forgotten by the window).
+  bool executingIsSafe(const mapping::MapSnapshot& map, const ros::Time& now) const {
+    if (executingCollides(map, now)) return false;
+    const TrajectoryPlannerConfig& config = planner_->config().trajectory;
+    return !config.observed_space.enabled ||
+           remainsObserved(executing_->position, now.toSec() - executing_->start_time, map.grid, config.observed_space,
+                           config.optimizer.check_spacing);
   }
 
   // Whether the rest of the executing trajectory comes closer to an obstacle than the optimizer allows.
@@ -251,10 +276,12 @@ class PlannerNodelet : public nodelet::Nodelet {
     };
     add("mode", toString(planner_->config().mode));
     add("plan_status", toString(plan.path.status));
+    add("front_end_status", toString(plan.path.front_end_status));
     add("front_end_ms", std::to_string(plan.front_end_ms));
     add("optimization_ms", std::to_string(plan.optimization_ms));
     add("total_ms", std::to_string(plan.total_ms));
     add("min_clearance", std::to_string(plan.path.min_clearance));
+    add("observed_stop", plan.path.observed_stop ? std::to_string(*plan.path.observed_stop) : "none");
     if (plan.decision) add("viewpoint_rank", std::to_string(plan.decision->rank));
     array.status.push_back(status);
     diagnostics_pub_.publish(array);
@@ -299,6 +326,7 @@ class PlannerNodelet : public nodelet::Nodelet {
   std::optional<Trajectory> executing_;
   int64_t trajectory_id_ = 0;
   ros::Time last_visualization_;
+  ros::Time last_replan_tick_;
   ros::Publisher bspline_pub_, heartbeat_pub_, diagnostics_pub_, markers_pub_, pesdf_pub_, path_pub_;
   ros::Subscriber odom_sub_, subject_sub_, field_sub_;
   ros::ServiceServer mode_srv_, weights_srv_;

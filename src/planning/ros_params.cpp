@@ -3,17 +3,19 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "active_hpe/ros/param_reader.h"
+
 namespace active_hpe::planning {
 namespace {
 
 template <typename T>
 void read(const ros::NodeHandle& nh, const std::string& key, T* value) {
-  nh.param(key, *value, *value);
+  ParamReader(nh).read(key, *value);
 }
 
 void readDegrees(const ros::NodeHandle& nh, const std::string& key, double* radians) {
   double degrees = *radians * 180.0 / M_PI;
-  nh.param(key, degrees, degrees);
+  read(nh, key, &degrees);
   *radians = degrees * M_PI / 180.0;
 }
 
@@ -55,6 +57,11 @@ TrackingPlannerConfig trackingPlannerConfigFromRos(const ros::NodeHandle& nh) {
   read(nh, "optimizer/safety_margin", &o.safety_margin);
   read(nh, "optimizer/min_clearance", &o.min_clearance);
   read(nh, "optimizer/max_iterations", &o.max_iterations);
+  read(nh, "retiming/normal_acceleration_share", &c.trajectory.retiming.normal_acceleration_share);
+  read(nh, "retiming/limit_margin", &c.trajectory.retiming.limit_margin);
+  read(nh, "observed_space/enabled", &c.trajectory.observed_space.enabled);
+  read(nh, "observed_space/body_radius", &c.trajectory.observed_space.body_radius);
+  read(nh, "observed_space/stop_margin", &c.trajectory.observed_space.stop_margin);
   ViewpointSelectorConfig& v = c.viewpoints;
   read(nh, "viewpoints/look_at_height", &v.look_at_height);
   read(nh, "viewpoints/collision_margin", &v.collision_margin);

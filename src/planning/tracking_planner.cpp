@@ -27,6 +27,12 @@ double modeViewAngle(ViewMode mode) {
   }
 }
 
+// One switch for committing to observed space only: the trajectories and the viewpoints.
+TrackingPlannerConfig withSharedObservedSpace(TrackingPlannerConfig config) {
+  config.viewpoints.require_observed = config.trajectory.observed_space.enabled;
+  return config;
+}
+
 // A 1-D spline through samples at a uniform interval, with end slopes from the samples.
 UniformBspline fitScalar(const Eigen::RowVectorXd& samples, double interval) {
   const int n = static_cast<int>(samples.size());
@@ -72,11 +78,13 @@ void TrackingPlannerConfig::validate() const {
 }
 
 TrackingPlanner::TrackingPlanner(const TrackingPlannerConfig& config)
-    : config_(config), trajectory_planner_(config.trajectory), selector_(config.viewpoints), pesdf_(config.pesdf) {
+    : config_(withSharedObservedSpace(config)), trajectory_planner_(config_.trajectory), selector_(config_.viewpoints),
+      pesdf_(config_.pesdf) {
   config_.validate();
 }
 
 void TrackingPlanner::rebuildPlanners() {
+  config_ = withSharedObservedSpace(config_);
   config_.validate();
   trajectory_planner_ = TrajectoryPlanner(config_.trajectory);
   selector_ = ViewpointSelector(config_.viewpoints);

@@ -1,9 +1,11 @@
 #include "active_hpe/planning/trajectory_planner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "active_hpe/planning/sampled_path.h"
 #include "active_hpe/planning/trajectory_clearance.h"
 
 namespace active_hpe::planning {
@@ -17,6 +19,8 @@ void TrajectoryPlannerConfig::validate() const {
                                 std::to_string(max_acceleration));
   front_end.validate();
   optimizer.validate();
+  retiming.validate();
+  observed_space.validate();
 }
 
 const char* toString(PlanStatus status) {
@@ -25,6 +29,8 @@ const char* toString(PlanStatus status) {
     case PlanStatus::kFrontEndFailed: return "front end failed";
     case PlanStatus::kOptimizationFailed: return "optimization failed";
     case PlanStatus::kLeftTheMap: return "trajectory leaves the map";
+    case PlanStatus::kCannotStop: return "too fast to stop before unobserved space";
+    case PlanStatus::kRetimedTooClose: return "re-timed trajectory too close to an obstacle";
   }
   return "unknown";
 }
@@ -33,6 +39,10 @@ TrajectoryPlannerConfig TrajectoryPlanner::withSharedLimits(TrajectoryPlannerCon
   config.validate();
   config.front_end.max_velocity = config.optimizer.max_velocity = config.max_velocity;
   config.front_end.max_acceleration = config.optimizer.max_acceleration = config.max_acceleration;
+  config.retiming.max_velocity = config.max_velocity;
+  config.retiming.max_acceleration = config.max_acceleration;
+  config.retiming.knot_span = config.front_end.sample_interval;
+  config.front_end.observed_space = config.observed_space;
   return config;
 }
 
@@ -73,17 +83,59 @@ PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid&
     result.status = PlanStatus::kOptimizationFailed;
     return result;
   }
-  UniformBspline trajectory =
-      optimized.trajectory->reallocatedForLimits(config_.max_velocity, config_.max_acceleration);
-  const bool inside = forEachSampleAlong(trajectory, config_.optimizer.check_spacing,
-                                         [&](double, const Eigen::Vector3d& p) { return grid.inWindow(p); });
-  if (!inside) {
+  // Inside the window first: what follows samples the whole curve.
+  if (!staysInWindow(*optimized.trajectory, grid)) {
+    result.status = PlanStatus::kLeftTheMap;
+    return result;
+  }
+  const UniformBspline* path = &*optimized.trajectory;  // the curve to re-time
+  if (config_.observed_space.enabled) {
+    std::optional<double> unobserved = firstUnobserved(*path, grid);
+    // The optimizer knows nothing of unobserved space: where it cut into it sooner than the front
+    // end's route (which kept to observed space near the start), that route is flown if it is clear.
+    if (unobserved) {
+      const std::optional<double> route_unobserved = firstUnobserved(initial, grid);
+      const bool route_goes_farther =
+          !route_unobserved || *route_unobserved > *unobserved + config_.observed_space.stop_margin;
+      if (route_goes_farther &&
+          minimumClearance(initial, distance, config_.optimizer.check_spacing) >= config_.optimizer.min_clearance) {
+        path = &initial;
+        unobserved = route_unobserved;
+      }
+    }
+    if (unobserved) result.observed_stop = std::max(0.0, *unobserved - config_.observed_space.stop_margin);
+  }
+  RetimingResult retimed = retimeAlongPath(*path, config_.retiming, result.observed_stop);
+  if (!retimed.ok()) {
+    result.status = retimed.status == RetimingStatus::kCannotStop ? PlanStatus::kCannotStop
+                                                                  : PlanStatus::kOptimizationFailed;
+    result.message = std::string("re-timing: ") + toString(retimed.status);
+    return result;
+  }
+  UniformBspline trajectory = std::move(*retimed.trajectory);
+  // The re-timed fit follows the optimised path closely but not exactly: check it again.
+  result.min_clearance = minimumClearance(trajectory, distance, config_.optimizer.check_spacing);
+  if (result.min_clearance < config_.optimizer.min_clearance) {
+    result.status = PlanStatus::kRetimedTooClose;
+    return result;
+  }
+  if (!staysInWindow(trajectory, grid)) {
     result.status = PlanStatus::kLeftTheMap;
     return result;
   }
   result.status = PlanStatus::kSuccess;
   result.trajectory = std::move(trajectory);
   return result;
+}
+
+bool TrajectoryPlanner::staysInWindow(const UniformBspline& path, const mapping::OccupancyGrid& grid) const {
+  return forEachSampleAlong(path, config_.optimizer.check_spacing,
+                            [&](double, const Eigen::Vector3d& p) { return grid.inWindow(p); });
+}
+
+std::optional<double> TrajectoryPlanner::firstUnobserved(const UniformBspline& path,
+                                                         const mapping::OccupancyGrid& grid) const {
+  return firstUnobservedArcLength(samplePath(path, config_.retiming.sample_spacing), grid, config_.observed_space);
 }
 
 PlanResult TrajectoryPlanner::plan(const mapping::OccupancyGrid& grid, const DistanceField& distance,

@@ -23,6 +23,7 @@ const char* toString(ViewpointStatus status) {
     case ViewpointStatus::kInCollision: return "in collision";
     case ViewpointStatus::kOccluded: return "occluded";
     case ViewpointStatus::kUnreachable: return "unreachable";
+    case ViewpointStatus::kUnobserved: return "unobserved";
   }
   return "?";
 }
@@ -56,6 +57,7 @@ ViewpointStatus ViewpointSelector::check(const Eigen::Vector3d& viewpoint, const
     return ViewpointStatus::kUnreachable;
   if (esdf.distance(viewpoint) < config_.collision_margin || grid.isInflatedOccupied(viewpoint))
     return ViewpointStatus::kInCollision;
+  if (config_.require_observed && grid.isUnknown(viewpoint)) return ViewpointStatus::kUnobserved;
   for (double h : config_.line_of_sight_heights)
     if (!lineOfSightClear(viewpoint, subject + Eigen::Vector3d(0.0, 0.0, h), grid)) return ViewpointStatus::kOccluded;
   return ViewpointStatus::kValid;
@@ -78,7 +80,7 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
     }
   if (!best_valid) {
     current_.reset();
-    decision.reason = "no valid viewpoint: every cell is in collision, occluded or unreachable";
+    decision.reason = "no valid viewpoint: every cell is in collision, occluded, unreachable or unobserved";
     return decision;
   }
 

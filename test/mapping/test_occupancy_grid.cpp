@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "active_hpe/mapping/occupancy_grid.h"
+#include "grid_config.h"
 
 using active_hpe::mapping::OccupancyGrid;
 using active_hpe::mapping::OccupancyGridConfig;
@@ -17,11 +18,7 @@ namespace {
 using CellSet = std::set<std::tuple<int, int, int>>;
 
 OccupancyGridConfig smallConfig() {
-  OccupancyGridConfig config;
-  config.resolution = 0.1;
-  config.window_size = Vector3d(4.0, 4.0, 2.0);
-  config.inflation_radius = 0.0;
-  return config;
+  return active_hpe::mapping::test_support::gridConfig(0.1, Vector3d(4.0, 4.0, 2.0), 0.0);
 }
 
 Vector3d centreOf(const OccupancyGrid& grid, int x, int y, int z) { return grid.cellCentre(Vector3i(x, y, z)); }
@@ -300,4 +297,44 @@ TEST(OccupancyGrid, MergedRaysClearAlmostEveryCellThePointRaysCross) {
   EXPECT_GT(some.size(), all.size() * 95 / 100) << some.size() << " of " << all.size();  // most of the fan's cells
   for (const auto& cell : some) EXPECT_TRUE(all.count(cell));
   for (const Vector3d& h : hits) EXPECT_EQ(a.occupancyProbability(h), b.occupancyProbability(h));
+}
+
+TEST(OccupancyGrid, TheSpaceAroundTheSensorBecomesKnownFree) {
+  OccupancyGridConfig config = smallConfig();
+  config.sensor_clear_radius = 0.25;
+  OccupancyGrid grid(config);
+  const Vector3d sensor(0.03, -0.02, 0.01);
+  const Vector3d hit = sensor + Vector3d(0.1, 0.0, 0.0);  // a return inside the radius stays a hit
+  grid.integrate(sensor, {hit});
+  CellSet expected;
+  const Vector3i lo = grid.windowOrigin(), hi = lo + grid.windowCells();
+  for (int x = lo.x(); x < hi.x(); ++x)
+    for (int y = lo.y(); y < hi.y(); ++y)
+      for (int z = lo.z(); z < hi.z(); ++z)
+        if ((centreOf(grid, x, y, z) - sensor).norm() <= 0.25) expected.emplace(x, y, z);
+  const Vector3i hit_cell = grid.globalIndex(hit);
+  CellSet known = knownCells(grid);
+  EXPECT_EQ(known, expected);  // the ray from the sensor to the hit lies inside the sphere
+  for (const auto& [x, y, z] : expected) {
+    const Vector3i g(x, y, z);
+    EXPECT_EQ(grid.occupancyProbability(grid.cellCentre(g)).value() > 0.5, g == hit_cell);
+  }
+  OccupancyGrid plain(smallConfig());  // radius 0: only the ray's cells
+  plain.integrate(sensor, {hit});
+  EXPECT_LT(knownCells(plain).size(), expected.size());
+}
+
+TEST(OccupancyGrid, ObservedFreeMeansMoreMissesThanHits) {
+  OccupancyGrid grid(smallConfig());  // hit 0.7 (log-odds 0.85), miss 0.35 (-0.62), occupied from 0.8
+  const Vector3d sensor(0.05, 0.05, 0.05), cell(0.55, 0.05, 0.05), beyond(1.05, 0.05, 0.05);
+  EXPECT_FALSE(grid.isObservedFree(cell));  // unknown
+  grid.integrate(sensor, {cell});
+  EXPECT_FALSE(grid.isObservedFree(cell));  // one return: p = 0.7, not occupied, not free
+  EXPECT_FALSE(grid.isOccupied(cell));
+  grid.integrate(sensor, {beyond});          // the ray passes through: a miss
+  EXPECT_FALSE(grid.isObservedFree(cell));  // log-odds 0.85 - 0.62 > 0
+  grid.integrate(sensor, {beyond});
+  EXPECT_TRUE(grid.isObservedFree(cell));
+  EXPECT_TRUE(grid.isObservedFree(centreOf(grid, 3, 0, 0)));  // the first miss of the ray
+  EXPECT_FALSE(grid.isObservedFree(Vector3d(50.0, 0.0, 0.0)));  // outside the window
 }

@@ -76,3 +76,24 @@ TEST(BsplineMsg, RejectsMalformedMessages) {
   msg.order = 0;
   EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
 }
+
+// Found by fuzzing (test/fuzz/fuzz_bspline_trajectory): messages whose splines overflow when evaluated.
+TEST(BsplineMsg, RejectsSplinesThatOverflow) {
+  const active_hpe::Bspline good = trajectoryToMsg(sampleTrajectory(), "world");
+  std::string reason;
+  ASSERT_TRUE(trajectoryFromMsg(good, &reason));
+
+  active_hpe::Bspline msg = good;  // a denormal knot span: t / span is infinite
+  for (size_t i = 0; i < msg.knots.size(); ++i) msg.knots[i] = 1e-310 * static_cast<double>(i);
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+
+  msg = good;  // a yaw of 1e307 rad: its rate is NaN
+  msg.yaw_pts[0] = -1e307;
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+  EXPECT_NE(reason.find("yaw_pts"), std::string::npos);
+
+  msg = good;
+  msg.pos_pts[1].x = 1e300;
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+  EXPECT_NE(reason.find("within 1e6 m"), std::string::npos);
+}

@@ -118,3 +118,17 @@ TEST(PerceptionField, ViewsOutsideTheDistanceBandCostMore) {
   field.error(Eigen::Vector3d(2.0, 0.0, 1.0), &gradient);
   EXPECT_LT(gradient.x(), 0.0);
 }
+
+TEST(PerceptionField, ErrorAtAnOffsetIsTheErrorAtThatPoint) {
+  std::vector<float> errors(24 * 3);
+  for (size_t i = 0; i < errors.size(); ++i) errors[i] = static_cast<float>((i * 37 % 100) / 100.0);
+  const Eigen::Vector3d centre(1.0, -2.0, 1.0);
+  const PerceptionField field(24, kElevations, errors, centre, 0.7);
+  for (double azimuth = -3.0; azimuth < 3.2; azimuth += 0.45)
+    for (double dz : {-1.0, 0.0, 0.6, 2.5}) {
+      const double horizontal = 4.2;
+      const Eigen::Vector3d x = centre + Eigen::Vector3d(horizontal * std::cos(azimuth), horizontal * std::sin(azimuth), dz);
+      Eigen::Vector3d unused;
+      EXPECT_NEAR(field.errorAtOffset(azimuth, horizontal, dz), field.error(x, &unused), 1e-12) << azimuth << " " << dz;
+    }
+}

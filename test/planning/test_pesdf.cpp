@@ -160,3 +160,27 @@ TEST(PEsdfConfig, RejectsNonsense) {
   config.rho = 0.0;
   EXPECT_THROW(PEsdf{config}, std::invalid_argument);
 }
+
+TEST(PEsdf, IsComputedOnlyWithinTheFieldsReachOfALargeWindow) {
+  OccupancyGridConfig config = Scene::config();
+  config.window_size = Eigen::Vector3d(24.0, 24.0, 4.0);
+  OccupancyGrid grid(config);
+  grid.moveWindowTo(Eigen::Vector3d(0.0, 0.0, 1.5));
+  EsdfMap esdf;
+  esdf.update(grid);
+  std::mt19937 rng(5);
+  const PerceptionField field = randomField(&rng);  // centred at (-1, 0.5)
+  PEsdf pesdf;
+  pesdf.rebuild(esdf, field);
+  const double reach = field.config().max_distance + pesdf.config().rho;
+  const auto& box = pesdf.box();
+  for (int a = 0; a < 2; ++a) {
+    const double lo = box.origin[a] * box.resolution, hi = (box.origin[a] + box.cells[a]) * box.resolution;
+    EXPECT_NEAR(lo, field.centre()[a] - reach, box.resolution) << "axis " << a;
+    EXPECT_NEAR(hi, field.centre()[a] + reach, box.resolution) << "axis " << a;
+  }
+  EXPECT_EQ(box.cells.z(), esdf.windowCells().z());
+  // Beyond the reach, the nearest computed value.
+  const Eigen::Vector3d edge(field.centre().x() + reach - 0.5 * box.resolution, 0.5, 1.5);
+  EXPECT_NEAR(pesdf.value(edge + Eigen::Vector3d(3.0, 0.0, 0.0)), pesdf.value(edge), 1e-9);
+}

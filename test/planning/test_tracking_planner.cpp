@@ -29,6 +29,22 @@ MapSnapshot makeMap() {
   return map;
 }
 
+// makeMap() with every other cell of the window observed free, but for a ball of `hole_radius`
+// around `hole` (e.g. a viewpoint the camera has not seen).
+MapSnapshot makeObservedMap(const Eigen::Vector3d& hole = Eigen::Vector3d::Constant(1e3), double hole_radius = 0.0) {
+  MapSnapshot map = makeMap();
+  const Eigen::Vector3i lo = map.grid.windowOrigin(), hi = lo + map.grid.windowCells();
+  for (int x = lo.x(); x < hi.x(); ++x)
+    for (int y = lo.y(); y < hi.y(); ++y)
+      for (int z = lo.z(); z < hi.z(); ++z) {
+        const Eigen::Vector3i g(x, y, z);
+        const Eigen::Vector3d c = map.grid.cellCentre(g);
+        if (map.grid.isUnknownCell(g) && (c - hole).norm() > hole_radius) map.grid.setFree(c);
+      }
+  map.esdf.update(map.grid);
+  return map;
+}
+
 // Good views only around world azimuth 90 deg (+y) for a camera at bearing 0.
 FieldObservation goodAtPlus90(double stamp) {
   FieldObservation field;
@@ -197,4 +213,23 @@ TEST(TrackingPlanner, ASubjectBeyondTheLocalMapIsApproached) {
   EXPECT_TRUE(map.grid.inWindow(end));
   EXPECT_LT((end - subject.position).norm(), (vehicle.position - subject.position).norm() - 4.0);
   EXPECT_NE(plan.goal_reason.find("beyond the local map"), std::string::npos);
+}
+
+
+TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsNotChosen) {
+  // The best views (azimuth 90 deg, at the preferred distance) lie in space the camera has not seen.
+  TrackingPlannerConfig config;
+  config.trajectory.observed_space.enabled = true;
+  const double distance = config.viewpoints.preferred_distance;
+  const MapSnapshot map = makeObservedMap(Eigen::Vector3d(0.0, distance, 1.5), 2.0);
+  TrackingPlanner planner(config);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(4.0, 0.0, 1.5);
+  const FieldObservation field = goodAtPlus90(10.0);
+  const TrackingPlan plan = planner.plan(10.1, vehicle, SubjectState{}, &field, map);
+  ASSERT_TRUE(plan.decision && plan.decision->chosen) << plan.goal_reason;
+  EXPECT_EQ(plan.decision->candidates.front().status, ViewpointStatus::kUnobserved);
+  EXPECT_GT(plan.decision->rank, 0);
+  EXPECT_FALSE(map.grid.isUnknown(plan.decision->chosen->position));
+  EXPECT_NE(plan.decision->reason.find("unobserved"), std::string::npos);
 }

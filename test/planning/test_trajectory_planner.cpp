@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "active_hpe/mapping/esdf_map.h"
 #include "active_hpe/mapping/occupancy_grid.h"
 #include "active_hpe/planning/esdf_distance_field.h"
+#include "active_hpe/planning/observed_space.h"
 #include "active_hpe/planning/trajectory_clearance.h"
 #include "active_hpe/planning/trajectory_planner.h"
 #include "analytic_fields.h"
@@ -63,12 +65,122 @@ TEST(TrajectoryPlanner, PlansAClearFeasibleTrajectoryThroughTrunks) {
   EXPECT_LT((trajectory.evaluate(trajectory.duration()) - problem.goal_position).norm(), 0.3);
   EXPECT_LT(trajectory.evaluateDerivative(0.0, 1).norm(), 0.1);
   EXPECT_LT(trajectory.evaluateDerivative(trajectory.duration(), 1).norm(), 0.1);
-  // Path speed and acceleration magnitude within the limits everywhere.
+  // Path speed and acceleration magnitude within the limits everywhere, and, re-timed along the
+  // path rather than slowed as a whole, cruising near the speed limit between the trunks.
   const TrajectoryPlannerConfig& config = planner.config();
+  double top_speed = 0.0;
   for (double t = 0.0; t <= trajectory.duration(); t += 0.005) {
     EXPECT_LE(trajectory.evaluateDerivative(t, 1).norm(), config.max_velocity + 1e-9);
     EXPECT_LE(trajectory.evaluateDerivative(t, 2).norm(), config.max_acceleration + 1e-9);
+    top_speed = std::max(top_speed, trajectory.evaluateDerivative(t, 1).norm());
   }
+  EXPECT_GT(top_speed, 0.8 * config.max_velocity);
+  EXPECT_FALSE(result.observed_stop);  // observed space is off by default
+}
+
+TEST(TrajectoryPlanner, WithObservedSpaceItStopsBeforeWhatTheSensorHasNotSeen) {
+  // The sensor has seen free space up to x = 4 m (1.5 m to each side); beyond, nothing.
+  OccupancyGrid grid(Scene::makeConfig());
+  grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
+  for (double x = -1.95; x < 4.0; x += 0.1)
+    for (double y = -1.45; y < 1.5; y += 0.1)
+      for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
+  EsdfMap esdf;
+  esdf.update(grid);
+  const EsdfDistanceField distance(esdf);
+  PlanningProblem problem;
+  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  problem.start_velocity = Eigen::Vector3d(1.0, 0.0, 0.0);
+  problem.goal_position = Eigen::Vector3d(9.0, 0.0, 1.5);
+
+  TrajectoryPlannerConfig config;
+  config.observed_space.enabled = true;
+  TrajectoryPlanner cautious(config);
+  const PlanResult stopped = cautious.plan(grid, distance, problem);
+  ASSERT_TRUE(stopped.ok()) << toString(stopped.status) << ": " << stopped.message;
+  ASSERT_TRUE(stopped.observed_stop);
+  EXPECT_NEAR(*stopped.observed_stop, 4.0 - config.observed_space.stop_margin, 0.1);
+  const UniformBspline& trajectory = *stopped.trajectory;
+  EXPECT_LT((trajectory.evaluateDerivative(0.0, 1) - problem.start_velocity).norm(), 0.05);  // from its state
+  EXPECT_LT(trajectory.evaluate(trajectory.duration()).x(), 4.0 - config.observed_space.stop_margin + 0.05);
+  EXPECT_LT(trajectory.evaluateDerivative(trajectory.duration(), 1).norm(), 0.05);  // at rest
+  EXPECT_TRUE(remainsObserved(trajectory, 0.0, grid, config.observed_space, 0.02));
+
+  TrajectoryPlanner optimistic;  // observed space off: all the way
+  const PlanResult through = optimistic.plan(grid, distance, problem);
+  ASSERT_TRUE(through.ok());
+  EXPECT_LT((through.trajectory->evaluate(through.trajectory->duration()) - problem.goal_position).norm(), 0.3);
+}
+
+// A field cost that only pulls the path towards the line y = 1.5 m.
+struct PullTowardsPlusY : FieldCost {
+  double valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const override {
+    if (gradient) *gradient = Eigen::Vector3d(0.0, 2.0 * (p.y() - 1.5), 0.0);
+    return (p.y() - 1.5) * (p.y() - 1.5);
+  }
+};
+
+TEST(TrajectoryPlanner, WithObservedSpaceTheFrontEndsRouteIsFlownWhereTheOptimizerLeftIt) {
+  // Observed: a corridor along x, 0.6 m to each side. The field drags the optimised curve out of it
+  // sideways; the front end's route keeps inside.
+  OccupancyGrid grid(Scene::makeConfig());
+  grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
+  for (double x = -1.95; x < 9.0; x += 0.1)
+    for (double y = -0.55; y < 0.6; y += 0.1)
+      for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
+  EsdfMap esdf;
+  esdf.update(grid);
+  const EsdfDistanceField distance(esdf);
+  PlanningProblem problem;
+  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  problem.goal_position = Eigen::Vector3d(6.0, 0.0, 1.5);
+  TrajectoryPlannerConfig config;
+  config.observed_space.enabled = true;
+  config.optimizer.field_weight = 20.0;
+  TrajectoryPlanner planner(config);
+  const PullTowardsPlusY pull;
+  const PlanResult result = planner.plan(grid, distance, problem, &pull);
+  ASSERT_TRUE(result.ok()) << toString(result.status) << ": " << result.message;
+  EXPECT_TRUE(!result.observed_stop || *result.observed_stop > 4.0) << *result.observed_stop;
+  EXPECT_TRUE(remainsObserved(*result.trajectory, 0.0, grid, config.observed_space, 0.02));
+  // Without observed space the optimised curve does leave the corridor.
+  config.observed_space.enabled = false;
+  TrajectoryPlanner optimistic(config);
+  const PlanResult dragged = optimistic.plan(grid, distance, problem, &pull);
+  ASSERT_TRUE(dragged.ok());
+  double widest = 0.0;
+  for (double t = 0.0; t <= dragged.trajectory->duration(); t += 0.01)
+    widest = std::max(widest, dragged.trajectory->evaluate(t).y());
+  EXPECT_GT(widest, 0.6 - config.observed_space.body_radius);
+}
+
+TEST(TrajectoryPlanner, WithObservedSpaceItRefusesWhatItCannotStopFor) {
+  // Seen only 0.5 m ahead, at 2 m/s: no way to stop in time.
+  OccupancyGrid grid(Scene::makeConfig());
+  grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
+  for (double x = -1.95; x < 0.5; x += 0.1)
+    for (double y = -1.45; y < 1.5; y += 0.1)
+      for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
+  EsdfMap esdf;
+  esdf.update(grid);
+  const EsdfDistanceField distance(esdf);
+  PlanningProblem problem;
+  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  problem.start_velocity = Eigen::Vector3d(2.0, 0.0, 0.0);
+  problem.goal_position = Eigen::Vector3d(9.0, 0.0, 1.5);
+  TrajectoryPlannerConfig config;
+  config.observed_space.enabled = true;
+  // The front end already finds no way through observed space near the start...
+  TrajectoryPlanner planner(config);
+  const PlanResult result = planner.plan(grid, distance, problem);
+  EXPECT_EQ(result.status, PlanStatus::kFrontEndFailed);
+  EXPECT_FALSE(result.trajectory);
+  // ...and, should it plan optimistically everywhere, the re-timing cannot stop in time either.
+  config.front_end.observed_radius = 0.0;
+  TrajectoryPlanner optimistic_front_end(config);
+  const PlanResult late = optimistic_front_end.plan(grid, distance, problem);
+  EXPECT_EQ(late.status, PlanStatus::kCannotStop);
+  EXPECT_FALSE(late.trajectory);
 }
 
 TEST(TrajectoryPlanner, ReportsTheFrontEndsReason) {

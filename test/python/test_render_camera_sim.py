@@ -102,6 +102,37 @@ def test_simulator_frames_in_16uc1_with_the_world_and_a_person(tmp_path):
         simulator.release()
 
 
+def test_a_depth_stream_of_its_own_sees_wider_than_the_colour_image(tmp_path):
+    # A D435's depth imager (87 x 58 deg at 424 x 240) and a trunk 40 deg to the left, outside the
+    # colour camera's 34.5 deg half field of view.
+    world = tmp_path / "world.yaml"
+    bearing = np.radians(40.0)
+    world.write_text(f"trunks: [[{4 * np.cos(bearing)}, {4 * np.sin(bearing)}, 0.3, 3.0]]\n")
+    config = CameraSimConfig.from_params({"world_description": str(world), "depth_width": 424, "depth_height": 240,
+                                          "depth_fx": 223.4, "depth_fy": 223.4, "depth_cx": 211.5, "depth_cy": 119.5})
+    simulator = CameraSimulator.from_config(config)
+    try:
+        T = np.eye(4)
+        T[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]     # optical axes: looking along +x from 1.5 m
+        T[:3, 3] = [0.0, 0.0, 1.5]
+        frame = simulator.capture(T)
+        assert frame.depth.shape == (240, 424) and frame.color.shape == (480, 640, 3)
+        assert frame.depth_metres.shape == (480, 640)
+        column = int(round(211.5 - 223.4 * np.tan(bearing)))   # the trunk's axis, left of the centre
+        # Optical depth of the trunk's near side: 4 cos(40 deg) minus about its radius.
+        assert 2.7 < frame.depth[120, column] < 3.1
+        assert not np.any(frame.depth_metres[:240])            # the colour view above the horizon: sky only
+        assert (simulator.depth_camera.width, simulator.depth_camera.fx) == (424, 223.4)
+    finally:
+        simulator.release()
+
+
+def test_a_depth_stream_of_its_own_needs_all_its_intrinsics():
+    with pytest.raises(ValueError) as error:
+        CameraSimConfig.from_params({"depth_width": 424, "depth_height": 240, "depth_fx": 223.4})
+    assert "depth_fy" in str(error.value)
+
+
 def test_a_missing_world_file_names_the_parameter():
     with pytest.raises(ValueError) as error:
         CameraSimulator.from_config(CameraSimConfig(world_description="/nonexistent/world.yaml"))

@@ -9,6 +9,9 @@
 //   forgets the cells that leave it: memory is bounded whatever the size of the world.
 // - integrate() raycasts (3-D DDA) from the sensor to the points: cells along a ray get one miss, the
 //   end cell of a hit one hit, each cell at most one update per call (a hit wins over a miss).
+//   Cells whose centres lie within sensor_clear_radius of the sensor get a miss too: the vehicle
+//   carrying the sensor is there, so the space it flies through becomes known free (a camera
+//   never sees its own surroundings behind and beside it).
 // - Inflation is exact and incremental: each cell counts the occupied cells whose centres lie within
 //   inflation_radius of its centre; a cell is "inflated occupied" when that count is non-zero.
 // - Outside the window every cell is unknown, not occupied and not inflated.
@@ -35,6 +38,7 @@ struct OccupancyGridConfig {
   double clamp_max = 0.97;                        //   map can change its mind in a few frames
   double occupancy_threshold = 0.80;              // occupied at or above this probability
   double inflation_radius = 0.3;                  // m, for planning (isInflatedOccupied)
+  double sensor_clear_radius = 0.0;               // m around the sensor that integrate() marks free; 0: none
   // Cast one ray per end cell and scan (the first ray that ends there) instead of one per point
   // (voxblox's "merged" idea): a 640 x 480 image has tens of thousands of returns but only a few
   // thousand distinct end cells, and rays to neighbouring end cells still cross every cell of the
@@ -73,6 +77,9 @@ class OccupancyGrid {
   bool isOccupied(const Eigen::Vector3d& p) const;          // false outside the window
   bool isInflatedOccupied(const Eigen::Vector3d& p) const;  // false outside the window
   bool isUnknown(const Eigen::Vector3d& p) const;           // true outside the window
+  // Observed and more likely free than occupied (log-odds below 0); false outside the window. A
+  // cell between this and occupied has returns the misses have not outweighed yet.
+  bool isObservedFree(const Eigen::Vector3d& p) const;
   bool inWindow(const Eigen::Vector3d& p) const;
   // Occupancy probability of the cell containing p; empty if unknown or outside the window.
   std::optional<double> occupancyProbability(const Eigen::Vector3d& p) const;
@@ -119,6 +126,10 @@ class OccupancyGrid {
   void startScan();
   void traceRay(const Eigen::Vector3d& sensor_origin, const Eigen::Vector3i& sensor_cell, bool sensor_inside,
                 const Eigen::Vector3d& end, bool end_is_hit);
+  // Adds a miss this scan for every window cell within sensor_clear_radius of the sensor.
+  void clearAroundSensor(const Eigen::Vector3d& sensor_origin);
+  // Queues a miss for a window cell in this scan (once per scan).
+  void addMiss(int storage_index);
   void updateLogOdds(int storage_index, float delta);
   void setLogOdds(int storage_index, float value);
   // Adds `sign` to the inflation count of every window cell within the radius of this one.

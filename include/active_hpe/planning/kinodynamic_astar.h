@@ -5,8 +5,9 @@
 // heuristic is the closed-form double-integrator OBVP cost (admissible; heuristic_weight > 1 makes
 // the search greedier, epsilon-admissible). Near the goal an analytic "shot" (the OBVP trajectory)
 // to the goal state is tried and accepted when it is collision-free and within the limits. Every
-// primitive and the shot are checked against the inflated grid at check_spacing; leaving the
-// window counts as a collision. Memory is allocated once, in the constructor.
+// primitive and the shot are checked against the inflated grid at check_spacing (and, near the
+// start, against unobserved space if asked); leaving the window counts as a collision. Memory is
+// allocated once, in the constructor.
 
 #include <Eigen/Core>
 
@@ -16,6 +17,7 @@
 
 #include "active_hpe/mapping/occupancy_grid.h"
 #include "active_hpe/planning/double_integrator_obvp.h"
+#include "active_hpe/planning/observed_space.h"
 
 namespace active_hpe::planning {
 
@@ -36,6 +38,12 @@ struct KinodynamicAstarConfig {
                                      //   the narrowest inflated obstacle; the back end re-checks densely)
   double sample_interval = 0.2;      // s: at most this between samples of the returned path
   bool unknown_is_free = true;       // plan through unobserved cells (optimistic, like Fast-Planner)
+  // With observed_space.enabled, within observed_radius of the start a point is free only where the
+  // body's tube around it was observed (observed_space.h, its coarse test): near the vehicle the
+  // search keeps to routes a trajectory that must stop before unobserved space can fly; farther,
+  // unknown_is_free.
+  ObservedSpaceConfig observed_space;
+  double observed_radius = 1.5;      // m (braking from 2.5 m/s at 2.7 m/s^2 takes 1.2 m)
 
   void validate() const;  // throws std::invalid_argument naming the bad field
 };
@@ -91,7 +99,8 @@ class KinodynamicAstar {
     bool operator>(const OpenEntry& other) const { return f > other.f; }
   };
 
-  bool isFree(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& p) const;
+  // direction: of travel at p (unit, or zero), for the observed-space check.
+  bool isFree(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& p, const Eigen::Vector3d& direction) const;
   template <typename Segment>
   bool segmentIsFree(const mapping::OccupancyGrid& grid, const Segment& segment, double length_bound) const;
   bool tryShot(const mapping::OccupancyGrid& grid, const Node& from, const Eigen::Vector3d& goal_position,
@@ -106,6 +115,7 @@ class KinodynamicAstar {
   AstarResult buildResult(AstarStatus status, int last_node, const CubicSegment* shot) const;
 
   KinodynamicAstarConfig config_;
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();  // of the current search
   std::vector<Eigen::Vector3d> inputs_;
   std::vector<Node> nodes_;
   int node_count_ = 0;

@@ -56,6 +56,9 @@ class PerceptionField {
   // azimuth and clamped in elevation, plus band_weight * ((r - band edge) / band edge)^2 outside the
   // distance band. Writes d error / d x if gradient is given.
   double error(const Eigen::Vector3d& x, Eigen::Vector3d* gradient = nullptr) const;
+  // error() without the gradient, at the offset from the centre given as a world azimuth, a
+  // horizontal distance and a height difference: one azimuth serves a whole vertical column.
+  double errorAtOffset(double world_azimuth, double horizontal, double dz) const;
   // The band penalty alone at range r from the centre, with its derivative.
   double bandPenalty(double range, double* derivative = nullptr) const;
   // The same by angles: camera-relative azimuth (rad) and absolute elevation (rad).

@@ -39,7 +39,9 @@ class PEsdf {
   const PEsdfConfig& config() const { return config_; }
   bool empty() const { return values_.empty(); }
 
-  // Recomputes Xi at the centre of every cell of the ESDF's window.
+  // Recomputes Xi at the centre of every cell of the ESDF's window that lies within the field's
+  // reach, max_distance + rho horizontally from its centre: farther out the viewing band is far
+  // behind and the nearest computed value stands in (a large mapping window costs no more).
   void rebuild(const mapping::EsdfMap& esdf, const PerceptionField& field);
 
   // Trilinear between cell centres; the nearest window value outside the window. Empty: rho, no slope.

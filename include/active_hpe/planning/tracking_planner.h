@@ -51,7 +51,7 @@ struct VehicleState {
 
 struct TrackingPlannerConfig {
   TrajectoryPlannerConfig trajectory;
-  ViewpointSelectorConfig viewpoints;
+  ViewpointSelectorConfig viewpoints;  // its require_observed follows trajectory.observed_space.enabled
   PerceptionFieldConfig field;
   PEsdfConfig pesdf;
   ViewMode mode = ViewMode::kActive;

@@ -55,7 +55,8 @@ class UniformBspline {
   // Time re-allocation: the smallest uniform slow-down factor r >= 1 such that the spline with
   // knot span r * knotSpan() keeps |velocity| <= max_velocity and |acceleration| <=
   // max_acceleration everywhere (path speed and acceleration magnitude, not per axis; bounded
-  // with the convex hull of the derivative control points, so the guarantee is exact).
+  // with the convex hull of the derivative control points, so the guarantee is exact). The planner
+  // re-times along the path instead (path_retiming.h) and keeps this as the last guard.
   double timeScaleForLimits(double max_velocity, double max_acceleration) const;
   UniformBspline withKnotSpan(double knot_span) const;
   UniformBspline reallocatedForLimits(double max_velocity, double max_acceleration) const;

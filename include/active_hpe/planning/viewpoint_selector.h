@@ -27,10 +27,11 @@ struct ViewpointSelectorConfig {
   double min_height = 0.8;           // m: viewpoints lower than this are unreachable
   double max_height = 3.5;
   double switch_gain = 0.05;         // error a valid view must beat the current one by to take over
+  bool require_observed = false;     // a viewpoint in a cell the sensor has not observed is unusable
   void validate() const;
 };
 
-enum class ViewpointStatus { kValid, kInCollision, kOccluded, kUnreachable };
+enum class ViewpointStatus { kValid, kInCollision, kOccluded, kUnreachable, kUnobserved };
 const char* toString(ViewpointStatus status);
 
 struct ViewpointCandidate {

@@ -20,7 +20,7 @@ PERSON_MESH = "person"
 
 @dataclass
 class CameraSimConfig:
-    # Intrinsics (a D435's colour stream at 640x480, aligned depth uses the same).
+    # Intrinsics of the colour stream (a D435's at 640x480).
     width: int = 640
     height: int = 480
     fx: float = 615.0
@@ -31,6 +31,15 @@ class CameraSimConfig:
     frame_id: str = "camera"           # optical frame: z forward, x right, y down
     world_frame: str = "world"
     world_description: str = ""        # world YAML of scripts/generate_world; empty: bare ground
+    # The depth stream's own intrinsics; depth_width 0: aligned to the colour image (same intrinsics).
+    # A D435's depth imager sees 87 x 58 deg, more than its colour camera (69 x 42): what the
+    # mapping needs to see beside the flight path while the colour camera frames the person.
+    depth_width: int = 0
+    depth_height: int = 0
+    depth_fx: float = 0.0
+    depth_fy: float = 0.0
+    depth_cx: float = 0.0
+    depth_cy: float = 0.0
     depth_encoding: str = "32FC1"      # 32FC1 metres | 16UC1 millimetres; 0 = no return
     depth_min_range: float = 0.2
     depth_max_range: float = 10.0
@@ -59,9 +68,28 @@ class CameraSimConfig:
         need(bool(self.world_frame), "world_frame", "must not be empty")
         need(self.depth_max_range < self.render_far, "depth_max_range", "must be below render_far")
         self.depth_sensor_config().validate()
+        if self.depth_aligned():
+            return
+        for name in ("depth_width", "depth_height"):
+            need(isinstance(getattr(self, name), int) and getattr(self, name) > 0, name,
+                 "must be a positive integer (or depth_width 0: aligned to the colour image)")
+        for name in ("depth_fx", "depth_fy"):
+            need(np.isfinite(getattr(self, name)) and getattr(self, name) > 0, name, "must be > 0")
+        for name in ("depth_cx", "depth_cy"):
+            need(np.isfinite(getattr(self, name)), name, "must be finite")
 
     def camera(self):
         return PinholeCamera(width=self.width, height=self.height, fx=self.fx, fy=self.fy, cx=self.cx, cy=self.cy)
+
+    def depth_aligned(self):
+        return self.depth_width == 0
+
+    def depth_camera(self):
+        """The depth stream's intrinsics (the colour camera's when aligned)."""
+        if self.depth_aligned():
+            return self.camera()
+        return PinholeCamera(width=self.depth_width, height=self.depth_height, fx=self.depth_fx, fy=self.depth_fy,
+                             cx=self.depth_cx, cy=self.depth_cy)
 
     def depth_sensor_config(self):
         return DepthSensorConfig(min_range=self.depth_min_range, max_range=self.depth_max_range,
@@ -94,8 +122,9 @@ def matrix_from_translation_quaternion(translation, quaternion):
 @dataclass
 class RgbdFrame:
     color: np.ndarray        # (H, W, 3) uint8 RGB
-    depth: np.ndarray        # (H, W) in the configured encoding (float32 m or uint16 mm), 0 = no return
-    depth_metres: np.ndarray  # (H, W) float32 exact rendered depth (before the sensor model)
+    depth: np.ndarray        # the depth stream (its own size unless aligned) in the configured encoding
+                             # (float32 m or uint16 mm), 0 = no return
+    depth_metres: np.ndarray  # (H, W) float32 exact rendered depth of the colour image (before the sensor model)
     mask: np.ndarray         # (H, W) uint8, PERSON_MASK_ID on the person
 
 
@@ -108,9 +137,18 @@ class CameraSimulator:
     def __post_init__(self):
         self.config.validate()
         self.camera = self.config.camera()
+        self.depth_camera = self.config.depth_camera()
         self.renderer = Renderer(self.camera, far=self.config.render_far, shadows=self.config.shadows)
         self.renderer.set_static_scene(self.world)
+        # A depth stream of its own is a second view without shadows, culled at the sensor's range.
+        self.depth_renderer = None
+        if not self.config.depth_aligned():
+            self.depth_renderer = Renderer(self.depth_camera, far=self.config.depth_max_range * 1.01, shadows=False)
+            self.depth_renderer.set_static_scene(self.world)
         self.sensor = DepthSensor(self.config.depth_sensor_config())
+
+    def _renderers(self):
+        return [self.renderer] + ([self.depth_renderer] if self.depth_renderer else [])
 
     @classmethod
     def from_config(cls, config):
@@ -124,16 +162,21 @@ class CameraSimulator:
         return cls(config, world)
 
     def set_person(self, vertices, faces, colors):
-        self.renderer.set_mesh(PERSON_MESH, vertices, faces, colors, PERSON_MASK_ID)
+        for renderer in self._renderers():
+            renderer.set_mesh(PERSON_MESH, vertices, faces, colors, PERSON_MASK_ID)
 
     def remove_person(self):
-        self.renderer.remove_mesh(PERSON_MESH)
+        for renderer in self._renderers():
+            renderer.remove_mesh(PERSON_MESH)
 
     def capture(self, T_world_camera):
-        """One frame from the camera whose optical frame is at T_world_camera (4x4) in world."""
+        """One frame from the camera whose optical frame is at T_world_camera (4x4) in world (both
+        streams share that frame: the depth imager's offset from the colour camera is neglected)."""
         result = self.renderer.render(T_world_camera)
-        depth = encode_depth(self.sensor.measure(result.depth), self.config.depth_encoding)
+        exact_depth = self.depth_renderer.render(T_world_camera).depth if self.depth_renderer else result.depth
+        depth = encode_depth(self.sensor.measure(exact_depth), self.config.depth_encoding)
         return RgbdFrame(color=result.color, depth=depth, depth_metres=result.depth, mask=result.mask)
 
     def release(self):
-        self.renderer.release()
+        for renderer in self._renderers():
+            renderer.release()
