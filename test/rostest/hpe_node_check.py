@@ -76,6 +76,12 @@ class Player(threading.Thread):
             pass
 
     def play(self):
+        # Images only once hpe_node listens to them and to /human/state: else the first fields
+        # would place the subject from the image instead of from its state.
+        deadline = time.monotonic() + 60.0   # wall: the clock starts with play
+        while (self.image_pub.get_num_connections() == 0 or self.human_pub.get_num_connections() == 0) and \
+                time.monotonic() < deadline and not rospy.is_shutdown():
+            rospy.rostime.wallsleep(0.05)
         tick, image_count = 0, 0
         while not rospy.is_shutdown():
             tick += 1

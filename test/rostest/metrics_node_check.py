@@ -26,6 +26,14 @@ class MetricsNodeTest(unittest.TestCase):
                or self.metrics_sub.get_num_connections() == 0):
             self.assertLess(rospy.Time.now(), deadline, "metrics_node never subscribed")
             rospy.sleep(0.05)
+        # Connected is not yet delivered (a loaded machine can lose the first messages of a fresh
+        # connection): pairs until the first score arrives, then the test starts from none.
+        while not self.received:
+            self.assertLess(rospy.Time.now(), deadline, "metrics_node never scored a pair")
+            self.publish_pair(GT, np.ones(18))
+            rospy.sleep(0.2)
+        rospy.sleep(0.2)
+        self.received.clear()
 
     def publish_pair(self, est_xy, est_conf):
         header = Header(stamp=rospy.Time.now(), frame_id="camera")
