@@ -119,15 +119,18 @@ def test_a_run_is_a_command_that_must_leave_a_finished_summary(tmp_path):
 
 
 def test_a_hanging_run_is_stopped_by_the_timeout_and_by_the_stop_event(tmp_path):
+    # A command that would run for 10 minutes: "stopped" well before that (the stop's grace periods
+    # take tens of seconds on a loaded machine) is the behaviour, not a speed.
+    hanging = ["sleep", "600"]
     config = small_config(tmp_path, run_timeout=1.0)
     run = BenchmarkRun("open", "front", 0)
     started = time.monotonic()
-    result = execute_run(config, run, command=["sleep", "60"])
-    assert not result.ok and "stopped" in result.message and time.monotonic() - started < 20.0
+    result = execute_run(config, run, command=hanging)
+    assert not result.ok and "stopped" in result.message and time.monotonic() - started < 300.0
     stop = threading.Event()
     threading.Timer(0.5, stop.set).start()
-    result = execute_run(small_config(tmp_path, run_timeout=600.0), run, command=["sleep", "60"], stop=stop)
-    assert not result.ok and "stopped" in result.message and result.wall_s < 20.0
+    result = execute_run(small_config(tmp_path, run_timeout=3600.0), run, command=hanging, stop=stop)
+    assert not result.ok and "stopped" in result.message and result.wall_s < 300.0
 
 
 def fill(config, figures):
