@@ -6,6 +6,20 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def intrinsics_problems(width, height, fx, fy, cx, cy):
+    """(name, requirement) for each intrinsic that makes no pinhole camera: the one check of
+    PinholeCamera and of configs that hold intrinsics as separate parameters."""
+    for name, value in (("width", width), ("height", height)):
+        if not value > 0:
+            yield name, "must be > 0"
+    for name, value in (("fx", fx), ("fy", fy)):
+        if not (np.isfinite(value) and value > 0):
+            yield name, "must be finite and > 0"
+    for name, value in (("cx", cx), ("cy", cy)):
+        if not np.isfinite(value):
+            yield name, "must be finite"
+
+
 @dataclass(frozen=True)
 class PinholeCamera:
     width: int = 640
@@ -16,12 +30,10 @@ class PinholeCamera:
     cy: float = 239.5
 
     def __post_init__(self):
-        for name in ("width", "height", "fx", "fy"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"PinholeCamera.{name} must be > 0, got {getattr(self, name)}")
-        for name in ("fx", "fy", "cx", "cy"):
-            if not np.isfinite(getattr(self, name)):
-                raise ValueError(f"PinholeCamera.{name} must be finite, got {getattr(self, name)}")
+        problem = next(intrinsics_problems(self.width, self.height, self.fx, self.fy, self.cx, self.cy), None)
+        if problem:
+            name, requirement = problem
+            raise ValueError(f"PinholeCamera.{name} {requirement}, got {getattr(self, name)}")
 
     @property
     def matrix(self):

@@ -55,6 +55,7 @@ const char* toString(OptimizationStatus status) {
   switch (status) {
     case OptimizationStatus::kSuccess: return "success";
     case OptimizationStatus::kInvalidInput: return "invalid input";
+    case OptimizationStatus::kNonFiniteCost: return "non-finite cost";
     case OptimizationStatus::kNotConverged: return "not converged";
     case OptimizationStatus::kInCollision: return "in collision";
   }
@@ -156,6 +157,22 @@ OptimizationResult BsplineOptimizer::optimize(const UniformBspline& initial, con
     return result;
   }
 
+  // A non-finite cost or gradient at the start (NaN or overflowing control points, a field that
+  // returns NaN) gives L-BFGS no point to keep: refuse it here rather than return a "best" point
+  // that was never seen.
+  {
+    Eigen::Matrix3Xd gradient;
+    const double cost = totalCost(initial.controlPoints(), initial.knotSpan(), degree, distance, reference, field,
+                                  1.0, &gradient);
+    if (!std::isfinite(cost) || !gradient.allFinite()) {
+      result.status = OptimizationStatus::kNonFiniteCost;
+      result.cost = cost;
+      result.message = "the cost or its gradient at the initial spline is not finite (cost " + std::to_string(cost) +
+                       "; NaN or huge control points, or a field returning NaN)";
+      return result;
+    }
+  }
+
   LBFGSpp::LBFGSParam<double> param;
   param.m = config_.memory;
   param.max_iterations = config_.max_iterations;
@@ -191,6 +208,12 @@ OptimizationResult BsplineOptimizer::optimize(const UniformBspline& initial, con
           break;
         }
       }
+    }
+    // Only a grown collision weight can overflow a cost that was finite at the start.
+    if (!std::isfinite(objective.bestCost())) {
+      result.status = OptimizationStatus::kNonFiniteCost;
+      result.message = "every cost was non-finite with the collision weight scaled by " + std::to_string(collision_scale);
+      return result;
     }
     UniformBspline trajectory(objective.bestControlPoints(), degree, initial.knotSpan());
     x = objective.freeVector();

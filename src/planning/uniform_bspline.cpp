@@ -9,16 +9,30 @@
 
 namespace active_hpe::planning {
 
+namespace {
+
+// A span must be a normal positive number and the duration finite: a denormal span overflows the
+// derivative weights (1 / span^order), an infinite duration leaves evaluation's span index unbounded.
+void requireValidKnotSpan(double knot_span, int num_spans, const char* caller) {
+  if (!(knot_span > 0.0) || !std::isnormal(knot_span))
+    throw std::invalid_argument(std::string(caller) + ": knot span must be a finite, normal number > 0, got " +
+                                std::to_string(knot_span));
+  if (!std::isfinite(num_spans * knot_span))
+    throw std::invalid_argument(std::string(caller) + ": duration " + std::to_string(num_spans) + " x " +
+                                std::to_string(knot_span) + " s overflows");
+}
+
+}  // namespace
+
 UniformBspline::UniformBspline(Eigen::MatrixXd control_points, int degree, double knot_span)
     : control_points_(std::move(control_points)), degree_(degree), knot_span_(knot_span) {
   if (degree_ < 0 || degree_ > kMaxDegree)
     throw std::invalid_argument("UniformBspline: degree must be in [0, " + std::to_string(kMaxDegree) + "], got " +
                                 std::to_string(degree_));
-  if (!(knot_span_ > 0.0) || !std::isfinite(knot_span_))
-    throw std::invalid_argument("UniformBspline: knot_span must be finite and > 0, got " + std::to_string(knot_span_));
   if (control_points_.rows() < 1 || control_points_.cols() <= degree_)
     throw std::invalid_argument("UniformBspline: need more than degree (" + std::to_string(degree_) +
                                 ") control points, got " + std::to_string(control_points_.cols()));
+  requireValidKnotSpan(knot_span_, numSpans(), "UniformBspline");
 }
 
 void UniformBspline::basisWeights(int degree, double s, int derivative_order, double knot_span, double* weights) {
@@ -59,10 +73,13 @@ Eigen::VectorXd UniformBspline::evaluateDerivative(double t, int order) const {
 void UniformBspline::evaluateInto(double t, int order, Eigen::Ref<Eigen::VectorXd> value) const {
   if (order < 0) throw std::invalid_argument("UniformBspline::evaluateInto: order must be >= 0");
   if (value.size() != dimension()) throw std::invalid_argument("UniformBspline::evaluateInto: wrong buffer size");
+  if (std::isnan(t)) throw std::invalid_argument("UniformBspline::evaluateInto: t is NaN");
   value.setZero();
   if (order > degree_) return;
+  // The duration is finite (constructor), so u is in [0, numSpans()] up to rounding; the span index
+  // is clamped as a double, before the conversion to int.
   const double u = std::clamp(t, 0.0, duration()) / knot_span_;
-  const int span = std::clamp(static_cast<int>(std::floor(u)), 0, numSpans() - 1);
+  const int span = static_cast<int>(std::clamp(std::floor(u), 0.0, static_cast<double>(numSpans() - 1)));
   std::array<double, kMaxDegree + 1> weights;
   basisWeights(degree_, u - span, order, knot_span_, weights.data());
   for (int r = 0; r <= degree_; ++r) value += weights[r] * control_points_.col(span + r);
@@ -90,7 +107,7 @@ UniformBspline UniformBspline::fit(const Eigen::MatrixXd& samples, double sample
   const int dim = static_cast<int>(samples.rows());
   const int last = static_cast<int>(samples.cols()) - 1;  // K
   if (last < 1) throw std::invalid_argument("UniformBspline::fit: need at least 2 samples");
-  if (!(sample_interval > 0.0)) throw std::invalid_argument("UniformBspline::fit: sample_interval must be > 0");
+  requireValidKnotSpan(sample_interval, last, "UniformBspline::fit");
   for (const Eigen::VectorXd* v : {&start_velocity, &start_acceleration, &end_velocity, &end_acceleration})
     if (v->size() != dim) throw std::invalid_argument("UniformBspline::fit: boundary derivative size != sample dimension");
   if (degree < 1 || degree > kMaxDegree)

@@ -1,8 +1,9 @@
 // libFuzzer target: the B-spline inputs, from bytes, one of
 //   - a Bspline message as the trajectory server receives it (order, knots, control points, yaw and
 //     pitch, ids) -> trajectoryFromMsg -> TrajectoryServer, commanded at times that may run backwards;
-//   - a spline as the optimizer gets it (control points, knot span, some of them NaN) -> evaluation,
-//     derivatives, time re-allocation, a least-squares fit, and BsplineOptimizer against cylinders.
+//   - a spline as the optimizer gets it (control points, knot span, some of them NaN, denormal or
+//     infinite) -> evaluation at any time (NaN too), derivatives, time re-allocation, a least-squares
+//     fit, and BsplineOptimizer against cylinders, with a J_pose term that may be NaN.
 // Refusals are std::invalid_argument or a reported failure; anything else (a crash, an ASan/UBSan
 // report, another exception, a non-finite command from an accepted message) is a finding.
 
@@ -10,6 +11,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -79,22 +82,34 @@ void optimizeSpline(FuzzedDataProvider& in) {
   for (int i = 0; i < points; ++i)
     for (int a = 0; a < 3; ++a) control(a, i) = in.ConsumeIntegralInRange(0, 63) == 0 ? anyDouble(in, 20.0)
                                                                                      : in.ConsumeFloatingPointInRange(-20.0, 20.0);
-  // A knot span of the planner's order: a denormal one makes t / span infinite in evaluate(), an
-  // undefined int conversion (found by this target and left to the planning module; the message path
-  // above refuses such spans).
-  const double span = in.ConsumeBool() ? in.ConsumeFloatingPointInRange(0.05, 2.0) : in.ConsumeFloatingPointInRange(1e-3, 1e3);
+  // Mostly a knot span of the planner's order; else denormal, NaN, infinite or any double (the
+  // constructor refuses a denormal span and one whose duration overflows).
+  double span = 0.0;
+  switch (in.ConsumeIntegralInRange(0, 3)) {
+    case 0: span = in.ConsumeFloatingPointInRange(0.05, 2.0); break;
+    case 1: span = in.ConsumeFloatingPointInRange(1e-3, 1e3); break;
+    case 2: span = std::numeric_limits<double>::denorm_min() * in.ConsumeIntegralInRange(1, 1 << 30); break;
+    default: span = anyDouble(in, 1e3); break;
+  }
   std::optional<UniformBspline> spline;
   try {
     spline.emplace(control, degree, span);
   } catch (const std::invalid_argument&) {
     return;
   }
+  // By the convex hull property a position is finite when the control points are (short of overflow).
+  const bool moderate_points = control.allFinite() && control.cwiseAbs().maxCoeff() <= 1e300;
   for (int k = 0; k < 4; ++k) {
-    // Finite times only: evaluate(NaN) is undefined behaviour (a NaN span index), found by this
-    // target and left to the planning module (every caller passes a difference of finite stamps).
-    const double t = in.ConsumeFloatingPointInRange(-1.0, spline->duration() + 1.0);
-    (void)spline->evaluate(t);
-    (void)spline->evaluateDerivative(t, in.ConsumeIntegralInRange(0, degree + 1));
+    // Times mostly inside the domain, else NaN (refused) or anything (clamped).
+    const double t = in.ConsumeBool() ? in.ConsumeFloatingPointInRange(-1.0, spline->duration() + 1.0)
+                                      : anyDouble(in, spline->duration() + 1.0);
+    try {
+      const Eigen::VectorXd position = spline->evaluate(t);
+      (void)spline->evaluateDerivative(t, in.ConsumeIntegralInRange(0, degree + 1));
+      if (moderate_points && !position.allFinite()) std::abort();
+    } catch (const std::invalid_argument&) {
+      if (!std::isnan(t)) std::abort();  // only a NaN time is refused
+    }
   }
   const double max_velocity = in.ConsumeFloatingPointInRange(0.1, 5.0), max_acceleration = in.ConsumeFloatingPointInRange(0.1, 5.0);
   try {
@@ -109,11 +124,10 @@ void optimizeSpline(FuzzedDataProvider& in) {
     }
   }
 
-  // Control points within 10 km only: with a NaN point, or values so extreme that the cost
-  // overflows, every cost is non-finite and optimize() reads the "best" control points it never
-  // stored (a null read, found by this target and left to the planning module; the planner's own
-  // inputs are checked finite before they reach it).
-  if (!(control.allFinite() && control.cwiseAbs().maxCoeff() <= 1e4)) return;
+  // Finite control points within 10 km only, or non-finite ones: the dense clearance check of a
+  // finite curve millions of km long would sample it for ever.
+  const bool finite_points = control.allFinite();
+  if (finite_points && control.cwiseAbs().maxCoeff() > 1e4) return;
   BsplineOptimizerConfig config;
   config.max_iterations = in.ConsumeIntegralInRange(1, 40);
   config.max_rebounds = in.ConsumeIntegralInRange(0, 2);
@@ -121,8 +135,20 @@ void optimizeSpline(FuzzedDataProvider& in) {
   const BsplineOptimizer optimizer(config);
   const test::CylinderField field({{Eigen::Vector2d(in.ConsumeFloatingPointInRange(-10.0, 10.0), in.ConsumeFloatingPointInRange(-10.0, 10.0)),
                                     in.ConsumeFloatingPointInRange(0.1, 2.0)}});
-  const OptimizationResult result = optimizer.optimize(*spline, field);
+  // Sometimes a J_pose term, a NaN one (its centre NaN) now and then.
+  std::optional<test::BowlField> pose_field;
+  bool nan_field = false;
+  if (in.ConsumeBool()) {
+    nan_field = in.ConsumeIntegralInRange(0, 3) == 0;
+    pose_field.emplace(nan_field ? Eigen::Vector3d::Constant(std::nan("")) : Eigen::Vector3d(in.ConsumeFloatingPointInRange(-10.0, 10.0), 0.0, 1.5));
+  }
+  const OptimizationResult result = optimizer.optimize(*spline, field, nullptr, pose_field ? &*pose_field : nullptr);
   if (result.ok() && !(result.trajectory && result.trajectory->controlPoints().allFinite())) std::abort();
+  // A non-finite cost at the start is reported as such, with no trajectory.
+  const bool has_free_points = spline->dimension() == 3 && spline->numControlPoints() > 2 * degree;
+  if (has_free_points && (!finite_points || nan_field) &&
+      !(result.status == OptimizationStatus::kNonFiniteCost && !result.trajectory))
+    std::abort();
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "active_hpe/planning/bspline_optimizer.h"
@@ -23,7 +25,55 @@ UniformBspline straightLine(double length, int interior_points, double knot_span
   return UniformBspline(q, 3, knot_span);
 }
 
+// A J_pose field that is NaN everywhere (a perception field built from NaN keypoints).
+class NanField : public FieldCost {
+ public:
+  double valueAndGradient(const Eigen::Vector3d&, Eigen::Vector3d* gradient) const override {
+    gradient->setConstant(std::nan(""));
+    return std::nan("");
+  }
+};
+
+// Runs the optimizer on a spline whose cost is non-finite everywhere and checks the refusal.
+void expectNonFiniteCostRefusal(const UniformBspline& initial, const FieldCost* field = nullptr) {
+  const CylinderField distance({{{4.0, 0.1}, 0.3}});
+  const Eigen::MatrixXd before = initial.controlPoints();
+  const OptimizationResult result = BsplineOptimizer().optimize(initial, distance, nullptr, field);
+  EXPECT_EQ(result.status, OptimizationStatus::kNonFiniteCost) << result.message;
+  EXPECT_FALSE(result.ok());
+  EXPECT_FALSE(result.trajectory.has_value());
+  EXPECT_EQ(result.iterations, 0);
+  EXPECT_NE(result.message.find("not finite"), std::string::npos) << result.message;
+  // The input is untouched, NaNs in place (compared bitwise: NaN != NaN).
+  ASSERT_EQ(initial.controlPoints().size(), before.size());
+  EXPECT_EQ(std::memcmp(initial.controlPoints().data(), before.data(), before.size() * sizeof(double)), 0);
+}
+
 }  // namespace
+
+TEST(BsplineOptimizer, RefusesNanFreeControlPoints) {
+  Eigen::MatrixXd q = straightLine(8.0, 10, 0.6).controlPoints();
+  q(1, 7) = std::nan("");
+  expectNonFiniteCostRefusal(UniformBspline(q, 3, 0.6));
+}
+
+TEST(BsplineOptimizer, RefusesNanFixedControlPoints) {
+  Eigen::MatrixXd q = straightLine(8.0, 10, 0.6).controlPoints();
+  q(0, 0) = std::nan("");
+  expectNonFiniteCostRefusal(UniformBspline(q, 3, 0.6));
+}
+
+TEST(BsplineOptimizer, RefusesControlPointsWhoseCostOverflows) {
+  Eigen::MatrixXd q = straightLine(8.0, 10, 0.6).controlPoints();
+  q(2, 6) = 1e200;  // its jerk squared overflows
+  expectNonFiniteCostRefusal(UniformBspline(q, 3, 0.6));
+}
+
+TEST(BsplineOptimizer, RefusesANanField) {
+  const NanField field;
+  expectNonFiniteCostRefusal(straightLine(8.0, 10, 0.6), &field);
+  EXPECT_STREQ(toString(OptimizationStatus::kNonFiniteCost), "non-finite cost");
+}
 
 TEST(BsplineOptimizer, TotalCostGradientMatchesFiniteDifferences) {
   BsplineOptimizerConfig config;

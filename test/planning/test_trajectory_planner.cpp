@@ -45,6 +45,39 @@ struct Scene {
   EsdfMap esdf;
 };
 
+// A world without obstacles that the sensor has seen only inside a box, x in [-2, x_end) m and
+// |y| < half_width m at 0.5-2.5 m of height, in Scene's grid: free there, unknown elsewhere.
+struct ObservedBox {
+  ObservedBox(double x_end, double half_width) : grid(Scene::makeConfig()), distance(esdf) {
+    grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
+    for (double x = -1.95; x < x_end; x += 0.1)
+      for (double y = 0.05 - half_width; y < half_width; y += 0.1)
+        for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
+    esdf.update(grid);
+  }
+  ObservedBox(const ObservedBox&) = delete;  // distance refers to esdf
+  ObservedBox& operator=(const ObservedBox&) = delete;
+
+  OccupancyGrid grid;
+  EsdfMap esdf;
+  EsdfDistanceField distance;
+};
+
+// From (0, 0, 1.5) moving at `speed` m/s along x, to (goal_x, 0, 1.5).
+PlanningProblem alongX(double speed, double goal_x) {
+  PlanningProblem problem;
+  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
+  problem.start_velocity = Eigen::Vector3d(speed, 0.0, 0.0);
+  problem.goal_position = Eigen::Vector3d(goal_x, 0.0, 1.5);
+  return problem;
+}
+
+TrajectoryPlannerConfig withObservedSpace() {
+  TrajectoryPlannerConfig config;
+  config.observed_space.enabled = true;
+  return config;
+}
+
 }  // namespace
 
 TEST(TrajectoryPlanner, PlansAClearFeasibleTrajectoryThroughTrunks) {
@@ -80,23 +113,11 @@ TEST(TrajectoryPlanner, PlansAClearFeasibleTrajectoryThroughTrunks) {
 
 TEST(TrajectoryPlanner, WithObservedSpaceItStopsBeforeWhatTheSensorHasNotSeen) {
   // The sensor has seen free space up to x = 4 m (1.5 m to each side); beyond, nothing.
-  OccupancyGrid grid(Scene::makeConfig());
-  grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
-  for (double x = -1.95; x < 4.0; x += 0.1)
-    for (double y = -1.45; y < 1.5; y += 0.1)
-      for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
-  EsdfMap esdf;
-  esdf.update(grid);
-  const EsdfDistanceField distance(esdf);
-  PlanningProblem problem;
-  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
-  problem.start_velocity = Eigen::Vector3d(1.0, 0.0, 0.0);
-  problem.goal_position = Eigen::Vector3d(9.0, 0.0, 1.5);
-
-  TrajectoryPlannerConfig config;
-  config.observed_space.enabled = true;
+  const ObservedBox seen(4.0, 1.5);
+  const PlanningProblem problem = alongX(1.0, 9.0);
+  const TrajectoryPlannerConfig config = withObservedSpace();
   TrajectoryPlanner cautious(config);
-  const PlanResult stopped = cautious.plan(grid, distance, problem);
+  const PlanResult stopped = cautious.plan(seen.grid, seen.distance, problem);
   ASSERT_TRUE(stopped.ok()) << toString(stopped.status) << ": " << stopped.message;
   ASSERT_TRUE(stopped.observed_stop);
   EXPECT_NEAR(*stopped.observed_stop, 4.0 - config.observed_space.stop_margin, 0.1);
@@ -104,10 +125,10 @@ TEST(TrajectoryPlanner, WithObservedSpaceItStopsBeforeWhatTheSensorHasNotSeen) {
   EXPECT_LT((trajectory.evaluateDerivative(0.0, 1) - problem.start_velocity).norm(), 0.05);  // from its state
   EXPECT_LT(trajectory.evaluate(trajectory.duration()).x(), 4.0 - config.observed_space.stop_margin + 0.05);
   EXPECT_LT(trajectory.evaluateDerivative(trajectory.duration(), 1).norm(), 0.05);  // at rest
-  EXPECT_TRUE(remainsObserved(trajectory, 0.0, grid, config.observed_space, 0.02));
+  EXPECT_TRUE(remainsObserved(trajectory, 0.0, seen.grid, config.observed_space, 0.02));
 
   TrajectoryPlanner optimistic;  // observed space off: all the way
-  const PlanResult through = optimistic.plan(grid, distance, problem);
+  const PlanResult through = optimistic.plan(seen.grid, seen.distance, problem);
   ASSERT_TRUE(through.ok());
   EXPECT_LT((through.trajectory->evaluate(through.trajectory->duration()) - problem.goal_position).norm(), 0.3);
 }
@@ -123,30 +144,20 @@ struct PullTowardsPlusY : FieldCost {
 TEST(TrajectoryPlanner, WithObservedSpaceTheFrontEndsRouteIsFlownWhereTheOptimizerLeftIt) {
   // Observed: a corridor along x, 0.6 m to each side. The field drags the optimised curve out of it
   // sideways; the front end's route keeps inside.
-  OccupancyGrid grid(Scene::makeConfig());
-  grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
-  for (double x = -1.95; x < 9.0; x += 0.1)
-    for (double y = -0.55; y < 0.6; y += 0.1)
-      for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
-  EsdfMap esdf;
-  esdf.update(grid);
-  const EsdfDistanceField distance(esdf);
-  PlanningProblem problem;
-  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
-  problem.goal_position = Eigen::Vector3d(6.0, 0.0, 1.5);
-  TrajectoryPlannerConfig config;
-  config.observed_space.enabled = true;
+  const ObservedBox seen(9.0, 0.6);
+  const PlanningProblem problem = alongX(0.0, 6.0);
+  TrajectoryPlannerConfig config = withObservedSpace();
   config.optimizer.field_weight = 20.0;
   TrajectoryPlanner planner(config);
   const PullTowardsPlusY pull;
-  const PlanResult result = planner.plan(grid, distance, problem, &pull);
+  const PlanResult result = planner.plan(seen.grid, seen.distance, problem, &pull);
   ASSERT_TRUE(result.ok()) << toString(result.status) << ": " << result.message;
   EXPECT_TRUE(!result.observed_stop || *result.observed_stop > 4.0) << *result.observed_stop;
-  EXPECT_TRUE(remainsObserved(*result.trajectory, 0.0, grid, config.observed_space, 0.02));
+  EXPECT_TRUE(remainsObserved(*result.trajectory, 0.0, seen.grid, config.observed_space, 0.02));
   // Without observed space the optimised curve does leave the corridor.
   config.observed_space.enabled = false;
   TrajectoryPlanner optimistic(config);
-  const PlanResult dragged = optimistic.plan(grid, distance, problem, &pull);
+  const PlanResult dragged = optimistic.plan(seen.grid, seen.distance, problem, &pull);
   ASSERT_TRUE(dragged.ok());
   double widest = 0.0;
   for (double t = 0.0; t <= dragged.trajectory->duration(); t += 0.01)
@@ -156,29 +167,18 @@ TEST(TrajectoryPlanner, WithObservedSpaceTheFrontEndsRouteIsFlownWhereTheOptimiz
 
 TEST(TrajectoryPlanner, WithObservedSpaceItRefusesWhatItCannotStopFor) {
   // Seen only 0.5 m ahead, at 2 m/s: no way to stop in time.
-  OccupancyGrid grid(Scene::makeConfig());
-  grid.moveWindowTo(Eigen::Vector3d(5.0, 0.0, 1.5));
-  for (double x = -1.95; x < 0.5; x += 0.1)
-    for (double y = -1.45; y < 1.5; y += 0.1)
-      for (double z = 0.55; z < 2.5; z += 0.1) grid.setFree({x, y, z});
-  EsdfMap esdf;
-  esdf.update(grid);
-  const EsdfDistanceField distance(esdf);
-  PlanningProblem problem;
-  problem.start_position = Eigen::Vector3d(0.0, 0.0, 1.5);
-  problem.start_velocity = Eigen::Vector3d(2.0, 0.0, 0.0);
-  problem.goal_position = Eigen::Vector3d(9.0, 0.0, 1.5);
-  TrajectoryPlannerConfig config;
-  config.observed_space.enabled = true;
+  const ObservedBox seen(0.5, 1.5);
+  const PlanningProblem problem = alongX(2.0, 9.0);
+  TrajectoryPlannerConfig config = withObservedSpace();
   // The front end already finds no way through observed space near the start...
   TrajectoryPlanner planner(config);
-  const PlanResult result = planner.plan(grid, distance, problem);
+  const PlanResult result = planner.plan(seen.grid, seen.distance, problem);
   EXPECT_EQ(result.status, PlanStatus::kFrontEndFailed);
   EXPECT_FALSE(result.trajectory);
   // ...and, should it plan optimistically everywhere, the re-timing cannot stop in time either.
   config.front_end.observed_radius = 0.0;
   TrajectoryPlanner optimistic_front_end(config);
-  const PlanResult late = optimistic_front_end.plan(grid, distance, problem);
+  const PlanResult late = optimistic_front_end.plan(seen.grid, seen.distance, problem);
   EXPECT_EQ(late.status, PlanStatus::kCannotStop);
   EXPECT_FALSE(late.trajectory);
 }

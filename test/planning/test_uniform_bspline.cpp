@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -120,6 +121,36 @@ TEST(UniformBspline, RejectsBadConstruction) {
   EXPECT_THROW(UniformBspline(randomPoints(3, 3, 5), 3, 0.1), std::invalid_argument);   // too few points
   EXPECT_THROW(UniformBspline(randomPoints(3, 8, 5), 3, 0.0), std::invalid_argument);   // zero span
   EXPECT_THROW(UniformBspline(randomPoints(3, 8, 5), -1, 0.1), std::invalid_argument);  // bad degree
+}
+
+TEST(UniformBspline, RejectsDenormalAndOverflowingKnotSpans) {
+  const Eigen::MatrixXd points = randomPoints(3, 8, 5);
+  const double denormal = std::numeric_limits<double>::denorm_min();
+  EXPECT_THROW(UniformBspline(points, 3, denormal), std::invalid_argument);
+  EXPECT_THROW(UniformBspline(points, 3, std::numeric_limits<double>::min() / 4), std::invalid_argument);
+  EXPECT_THROW(UniformBspline(points, 3, std::nan("")), std::invalid_argument);
+  // 5 spans of 1e308 s: a finite span whose duration overflows.
+  EXPECT_THROW(UniformBspline(points, 3, 1e308), std::invalid_argument);
+  const Eigen::MatrixXd samples = randomPoints(3, 5, 6);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  EXPECT_THROW(UniformBspline::fit(samples, denormal, zero, zero, zero, zero), std::invalid_argument);
+  // The smallest normal span is still a spline, with finite values at its ends.
+  const UniformBspline tiny(points, 3, std::numeric_limits<double>::min());
+  EXPECT_TRUE(tiny.evaluate(1.0).allFinite());
+  EXPECT_LT((tiny.evaluate(1.0) - (points.col(5) + 4 * points.col(6) + points.col(7)) / 6.0).norm(), 1e-12);
+}
+
+TEST(UniformBspline, NanTimeThrowsAndInfiniteTimesClamp) {
+  const UniformBspline spline(randomPoints(3, 7, 4), 3, 0.2);
+  const double nan = std::nan("");
+  EXPECT_THROW(spline.evaluate(nan), std::invalid_argument);
+  EXPECT_THROW(spline.evaluateDerivative(nan, 2), std::invalid_argument);
+  Eigen::Vector3d buffer;
+  EXPECT_THROW(spline.evaluateInto(nan, 1, buffer), std::invalid_argument);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_LT((spline.evaluate(-inf) - spline.evaluate(0.0)).norm(), 1e-15);
+  EXPECT_LT((spline.evaluate(inf) - spline.evaluate(spline.duration())).norm(), 1e-15);
+  EXPECT_LT((spline.evaluateDerivative(inf, 1) - spline.evaluateDerivative(spline.duration(), 1)).norm(), 1e-12);
 }
 
 class FitRoundTrip : public ::testing::TestWithParam<int> {};

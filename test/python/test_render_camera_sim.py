@@ -1,11 +1,13 @@
 """The camera simulator's ROS-free parts: parameters, depth sensor model, encodings, frames."""
 
+import contextlib
 import os
 
 import numpy as np
 import pytest
 import yaml
 
+from active_hpe.camera import look_at
 from active_hpe.render.camera_sim import (PERSON_MASK_ID, CameraSimConfig, CameraSimulator,
                                           matrix_from_translation_quaternion)
 from active_hpe.render.depth_sensor import DepthSensor, DepthSensorConfig, encode_depth
@@ -21,13 +23,19 @@ def test_the_shipped_config_is_valid_and_complete():
     assert (config.width, config.height, config.rate) == (640, 480, 15.0)
 
 
+# A D435's depth imager (87 x 58 deg at 424 x 240).
+DEPTH_INTRINSICS = {"depth_width": 424, "depth_height": 240, "depth_fx": 223.4, "depth_fy": 223.4, "depth_cx": 211.5,
+                    "depth_cy": 119.5}
+
+
 @pytest.mark.parametrize("params, name", [
     ({"rate": 0.0}, "rate"), ({"width": 0}, "width"), ({"width": 640.5}, "width"), ({"fx": -1.0}, "fx"),
     ({"depth_encoding": "mono8"}, "depth_encoding"),
     ({"depth_min_range": 5.0, "depth_max_range": 1.0}, "depth_min_range"),
     ({"depth_noise_coefficient": -0.1}, "depth_noise_coefficient"), ({"frame_id": ""}, "frame_id"),
     ({"depth_noise": "yes"}, "depth_noise"), ({"shadows": 1}, "shadows"), ({"frame_rate": 15.0}, "frame_rate"),
-    ({"depth_max_range": 200.0}, "depth_max_range"),
+    ({"depth_max_range": 200.0}, "depth_max_range"), ({"cy": float("nan")}, "cy"),
+    ({**DEPTH_INTRINSICS, "depth_cx": float("inf")}, "depth_cx"), ({**DEPTH_INTRINSICS, "depth_height": -240}, "depth_height"),
 ])
 def test_bad_parameters_are_named(params, name):
     with pytest.raises(ValueError) as error:
@@ -76,16 +84,25 @@ def test_quaternion_to_matrix():
             matrix_from_translation_quaternion((0, 0, 0), bad)
 
 
-def test_simulator_frames_in_16uc1_with_the_world_and_a_person(tmp_path):
+# The camera 1.5 m above the origin, looking along +x.
+LOOKING_ALONG_X = look_at((0.0, 0.0, 1.5), (1.0, 0.0, 1.5))
+
+
+@contextlib.contextmanager
+def simulator_in_world(tmp_path, world_yaml, **params):
+    """A CameraSimulator with the given private parameters in a world of that description, released after."""
     world = tmp_path / "world.yaml"
-    world.write_text("trunks: [[4.0, 0.0, 0.3, 3.0]]\n")
-    config = CameraSimConfig.from_params({"world_description": str(world), "depth_encoding": "16UC1"})
-    simulator = CameraSimulator.from_config(config)
+    world.write_text(world_yaml)
+    simulator = CameraSimulator.from_config(CameraSimConfig.from_params({"world_description": str(world), **params}))
     try:
-        T = np.eye(4)
-        T[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]     # optical axes: looking along +x from 1.5 m
-        T[:3, 3] = [0.0, 0.0, 1.5]
-        frame = simulator.capture(T)
+        yield simulator
+    finally:
+        simulator.release()
+
+
+def test_simulator_frames_in_16uc1_with_the_world_and_a_person(tmp_path):
+    with simulator_in_world(tmp_path, "trunks: [[4.0, 0.0, 0.3, 3.0]]\n", depth_encoding="16UC1") as simulator:
+        frame = simulator.capture(LOOKING_ALONG_X)
         assert frame.depth.dtype == np.uint16 and frame.color.shape == (480, 640, 3)
         assert frame.depth[240, 320] == pytest.approx(3700, abs=3)         # 4 m minus the radius, in mm
         # A person stand-in (a small box) in front of the trunk shows in the mask.
@@ -93,29 +110,20 @@ def test_simulator_frames_in_16uc1_with_the_world_and_a_person(tmp_path):
         faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
                           [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]], np.int32)
         simulator.set_person(box, faces, np.full(box.shape, 0.5, np.float32))
-        frame = simulator.capture(T)
+        frame = simulator.capture(LOOKING_ALONG_X)
         assert frame.mask[240, 320] == PERSON_MASK_ID
         assert frame.depth[240, 320] == pytest.approx(1900, abs=3)
         simulator.remove_person()
-        assert not np.any(simulator.capture(T).mask)
-    finally:
-        simulator.release()
+        assert not np.any(simulator.capture(LOOKING_ALONG_X).mask)
 
 
 def test_a_depth_stream_of_its_own_sees_wider_than_the_colour_image(tmp_path):
-    # A D435's depth imager (87 x 58 deg at 424 x 240) and a trunk 40 deg to the left, outside the
-    # colour camera's 34.5 deg half field of view.
-    world = tmp_path / "world.yaml"
+    # The depth imager of DEPTH_INTRINSICS and a trunk 40 deg to the left, outside the colour
+    # camera's 34.5 deg half field of view.
     bearing = np.radians(40.0)
-    world.write_text(f"trunks: [[{4 * np.cos(bearing)}, {4 * np.sin(bearing)}, 0.3, 3.0]]\n")
-    config = CameraSimConfig.from_params({"world_description": str(world), "depth_width": 424, "depth_height": 240,
-                                          "depth_fx": 223.4, "depth_fy": 223.4, "depth_cx": 211.5, "depth_cy": 119.5})
-    simulator = CameraSimulator.from_config(config)
-    try:
-        T = np.eye(4)
-        T[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]     # optical axes: looking along +x from 1.5 m
-        T[:3, 3] = [0.0, 0.0, 1.5]
-        frame = simulator.capture(T)
+    with simulator_in_world(tmp_path, f"trunks: [[{4 * np.cos(bearing)}, {4 * np.sin(bearing)}, 0.3, 3.0]]\n",
+                            **DEPTH_INTRINSICS) as simulator:
+        frame = simulator.capture(LOOKING_ALONG_X)
         assert frame.depth.shape == (240, 424) and frame.color.shape == (480, 640, 3)
         assert frame.depth_metres.shape == (480, 640)
         column = int(round(211.5 - 223.4 * np.tan(bearing)))   # the trunk's axis, left of the centre
@@ -123,8 +131,6 @@ def test_a_depth_stream_of_its_own_sees_wider_than_the_colour_image(tmp_path):
         assert 2.7 < frame.depth[120, column] < 3.1
         assert not np.any(frame.depth_metres[:240])            # the colour view above the horizon: sky only
         assert (simulator.depth_camera.width, simulator.depth_camera.fx) == (424, 223.4)
-    finally:
-        simulator.release()
 
 
 def test_a_depth_stream_of_its_own_needs_all_its_intrinsics():

@@ -47,6 +47,7 @@ struct BsplineOptimizerConfig {
 enum class OptimizationStatus {
   kSuccess,
   kInvalidInput,   // not 3-D, or too few control points to have free ones
+  kNonFiniteCost,  // the cost or its gradient at the initial spline is NaN or infinite (no trajectory)
   kNotConverged,   // iteration cap or line-search failure
   kInCollision,    // converged, but the curve comes closer than min_clearance
 };
@@ -55,7 +56,9 @@ const char* toString(OptimizationStatus status);
 
 struct OptimizationResult {
   OptimizationStatus status = OptimizationStatus::kInvalidInput;
-  std::optional<UniformBspline> trajectory;  // the last iterate, also on failure (for diagnostics)
+  // The last iterate, also on failure (for diagnostics); empty for kInvalidInput and for a cost
+  // that is non-finite already at the initial spline (kNonFiniteCost).
+  std::optional<UniformBspline> trajectory;
   int iterations = 0;  // L-BFGS iterations over all runs
   int rebounds = 0;
   double cost = 0.0;

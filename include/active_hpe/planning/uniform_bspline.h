@@ -13,10 +13,13 @@ class UniformBspline {
   // Highest supported degree: the basis is evaluated in fixed-size stack buffers (no allocation).
   static constexpr int kMaxDegree = 15;
 
-  // control_points: dim x (n + 1) columns, n + 1 > degree; knot_span > 0.
+  // control_points: dim x (n + 1) columns, n + 1 > degree (non-finite values are kept: they
+  // evaluate to non-finite values); knot_span a normal (not denormal) finite number > 0 and the
+  // duration finite. Throws std::invalid_argument otherwise.
   UniformBspline(Eigen::MatrixXd control_points, int degree, double knot_span);
 
-  // The position at t; t outside [0, duration()] is clamped.
+  // The position at t; t outside [0, duration()] (also +-infinity) is clamped; a NaN t throws
+  // std::invalid_argument (as do the two below).
   Eigen::VectorXd evaluate(double t) const;
   // The derivative of the given order (0 = position) at t, without building derivative splines.
   Eigen::VectorXd evaluateDerivative(double t, int order) const;
@@ -42,7 +45,8 @@ class UniformBspline {
   // positions and derivatives weighted 1000 times more than the interior samples. The result has
   // K + degree control points, knot span sample_interval and duration K * sample_interval.
   // Acceleration conditions need degree >= 2, velocity conditions degree >= 1; lower degrees
-  // ignore them. Throws std::invalid_argument on mismatched sizes or fewer than 2 samples.
+  // ignore them. Throws std::invalid_argument on mismatched sizes, fewer than 2 samples or a
+  // sample_interval the constructor refuses as a knot span.
   static UniformBspline fit(const Eigen::MatrixXd& samples, double sample_interval,
                             const Eigen::VectorXd& start_velocity, const Eigen::VectorXd& start_acceleration,
                             const Eigen::VectorXd& end_velocity, const Eigen::VectorXd& end_acceleration,

@@ -2,7 +2,10 @@
 
 Subscribes /sim/odom (kept at ~odom_rate), /human/state, /camera/gt_keypoints, /metrics/pose,
 /hpe/perception_field and /planner/diagnostics (its total_ms, front_end_ms, optimization_ms and
-plan_status values). Shared by scripts/run_recorder_node and the system rostests."""
+plan_status values). Shared by scripts/run_recorder_node and the system rostests.
+
+The log's times are run times (run_timeline): the stamps, shifted past every backwards jump of sim
+time (a restarted simulator), so that the recording carries on across it on one forward axis."""
 
 import threading
 
@@ -13,6 +16,7 @@ from nav_msgs.msg import Odometry
 
 from ..msg import HumanState, Keypoints2D, PerceptionField, PoseMetrics
 from .run_log import RunLog
+from .run_timeline import RunTimeline
 
 PLANNER_STATUS_NAME = "planner"
 
@@ -29,12 +33,15 @@ def _float(text):
 
 
 class RosRunRecorder:
-    def __init__(self, odom_rate=20.0, subject_rate=10.0):
+    def __init__(self, odom_rate=20.0, subject_rate=10.0, clock=rospy.get_time):
+        """clock: the current ROS time in s (sim time), read at every message to see it jump back."""
         self.log = RunLog()
-        self.lock = threading.Lock()
+        self.lock = threading.Lock()   # each subscription calls back on its own thread
+        self._clock = clock
+        self._timeline = RunTimeline()
         self._period = {"drone": 1.0 / odom_rate, "subject": 1.0 / subject_rate}
         self._last = {"drone": -np.inf, "subject": -np.inf}
-        self._odometry_span = None   # (first, last) stamp of /sim/odom
+        self._odometry_span = None   # (first, last) run time of /sim/odom
         self._subscribers = [
             rospy.Subscriber("/sim/odom", Odometry, self.on_odom, queue_size=20),
             rospy.Subscriber("/human/state", HumanState, self.on_subject, queue_size=10),
@@ -51,45 +58,51 @@ class RosRunRecorder:
         self._last[series] = t
         return True
 
-    def _append(self, series, t, *values):
+    def _append(self, series, header, *values):
+        """Appends at the run time of header.stamp (decimated for the dense series); returns that run
+        time, or None for a message of an old clock (dropped)."""
         with self.lock:
-            self.log.append(series, t, *values)
+            now = self._clock()
+            if self._timeline.tick(now):
+                rospy.logwarn("run recorder: sim time jumped back to %.2f s: recording on at run time %.2f s "
+                              "(messages stamped on the old clock are dropped)", now, now + self._timeline.offset)
+            t = self._timeline.run_time(header.stamp.to_sec())
+            if t is not None and (series not in self._period or self._due(series, t)):
+                self.log.append(series, t, *values)
+            return t
 
     def on_odom(self, msg):
-        t = msg.header.stamp.to_sec()
-        self._odometry_span = (t, t) if self._odometry_span is None else (self._odometry_span[0], t)
-        if self._due("drone", t):
-            p = msg.pose.pose.position
-            self._append("drone", t, p.x, p.y, p.z)
+        p = msg.pose.pose.position
+        t = self._append("drone", msg.header, p.x, p.y, p.z)
+        if t is not None:
+            self._odometry_span = (t, t) if self._odometry_span is None else (self._odometry_span[0], t)
 
     def on_subject(self, msg):
-        t = msg.header.stamp.to_sec()
-        if self._due("subject", t):
-            p = msg.root.position
-            self._append("subject", t, p.x, p.y, p.z, msg.heading)
+        p = msg.root.position
+        self._append("subject", msg.header, p.x, p.y, p.z, msg.heading)
 
     def on_ground_truth(self, msg):
         in_view = msg.person_detected and bool(np.isfinite(np.asarray(msg.x[:17], dtype=float)).any())
-        self._append("camera_frames", msg.header.stamp.to_sec(), in_view)
+        self._append("camera_frames", msg.header, in_view)
 
     def on_pose(self, msg):
-        self._append("pose", msg.header.stamp.to_sec(), msg.person_in_view, msg.person_detected, msg.pck, msg.mse,
+        self._append("pose", msg.header, msg.person_in_view, msg.person_detected, msg.pck, msg.mse,
                      msg.detection_rate, msg.view_error)
 
     def on_field(self, msg):
-        self._append("fields", msg.header.stamp.to_sec(), msg.valid)
+        self._append("fields", msg.header, msg.valid)
 
     def on_planner(self, msg):
         for status in msg.status:
             if status.name != PLANNER_STATUS_NAME:
                 continue
             values = diagnostic_values(status)
-            self._append("plans", msg.header.stamp.to_sec(), values.get("plan_status") == "success",
+            self._append("plans", msg.header, values.get("plan_status") == "success",
                          _float(values.get("total_ms")), _float(values.get("front_end_ms")),
                          _float(values.get("optimization_ms")))
 
     def recorded_duration(self):
-        """s of sim time between the first and the latest odometry; None before the first."""
+        """s of sim time between the first and the latest odometry (across jumps back); None before the first."""
         span = self._odometry_span
         return None if span is None else span[1] - span[0]
 

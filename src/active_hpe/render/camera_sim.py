@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..camera import PinholeCamera
+from ..camera import PinholeCamera, intrinsics_problems
 from ..params import dataclass_from_params
 from ..world import World, load_world
 from .depth_sensor import DEPTH_ENCODINGS, DepthSensor, DepthSensorConfig, encode_depth
@@ -57,39 +57,37 @@ class CameraSimConfig:
             if not condition:
                 raise ValueError(f"parameter {name} {requirement}, got {getattr(self, name)!r}")
 
-        for name in ("width", "height"):
-            need(isinstance(getattr(self, name), int) and getattr(self, name) > 0, name, "must be a positive integer")
-        for name in ("fx", "fy", "rate", "render_far", "tf_timeout", "person_timeout"):
+        def need_intrinsics(prefix, note=""):
+            for name in ("width", "height"):
+                value = getattr(self, prefix + name)
+                need(isinstance(value, int) and value > 0, prefix + name, "must be a positive integer" + note)
+            for name, requirement in intrinsics_problems(**self._intrinsics(prefix)):
+                need(False, prefix + name, requirement + note)
+
+        need_intrinsics("")
+        for name in ("rate", "render_far", "tf_timeout", "person_timeout"):
             need(np.isfinite(getattr(self, name)) and getattr(self, name) > 0, name, "must be > 0")
-        for name in ("cx", "cy"):
-            need(np.isfinite(getattr(self, name)), name, "must be finite")
         need(self.depth_encoding in DEPTH_ENCODINGS, "depth_encoding", f"must be one of {DEPTH_ENCODINGS}")
         need(bool(self.frame_id), "frame_id", "must not be empty")
         need(bool(self.world_frame), "world_frame", "must not be empty")
         need(self.depth_max_range < self.render_far, "depth_max_range", "must be below render_far")
         self.depth_sensor_config().validate()
-        if self.depth_aligned():
-            return
-        for name in ("depth_width", "depth_height"):
-            need(isinstance(getattr(self, name), int) and getattr(self, name) > 0, name,
-                 "must be a positive integer (or depth_width 0: aligned to the colour image)")
-        for name in ("depth_fx", "depth_fy"):
-            need(np.isfinite(getattr(self, name)) and getattr(self, name) > 0, name, "must be > 0")
-        for name in ("depth_cx", "depth_cy"):
-            need(np.isfinite(getattr(self, name)), name, "must be finite")
+        if not self.depth_aligned():
+            need_intrinsics("depth_", " (or depth_width 0: aligned to the colour image)")
+
+    def _intrinsics(self, prefix):
+        """The intrinsics held in the parameters prefix + width, prefix + height, ..., by their PinholeCamera names."""
+        return {name: getattr(self, prefix + name) for name in ("width", "height", "fx", "fy", "cx", "cy")}
 
     def camera(self):
-        return PinholeCamera(width=self.width, height=self.height, fx=self.fx, fy=self.fy, cx=self.cx, cy=self.cy)
+        return PinholeCamera(**self._intrinsics(""))
 
     def depth_aligned(self):
         return self.depth_width == 0
 
     def depth_camera(self):
         """The depth stream's intrinsics (the colour camera's when aligned)."""
-        if self.depth_aligned():
-            return self.camera()
-        return PinholeCamera(width=self.depth_width, height=self.depth_height, fx=self.depth_fx, fy=self.depth_fy,
-                             cx=self.depth_cx, cy=self.depth_cy)
+        return PinholeCamera(**self._intrinsics("" if self.depth_aligned() else "depth_"))
 
     def depth_sensor_config(self):
         return DepthSensorConfig(min_range=self.depth_min_range, max_range=self.depth_max_range,
