@@ -56,6 +56,12 @@
        holds only the trunks' visible surfaces, at cell accuracy), and the depth stream is the D435's
        depth imager (87 x 58 deg at 424 x 240), wider than the colour camera. -->
   <param name="/planner/observed_space/enabled" value="true" unless="$(arg prior_map)"/>
+  <!-- A goal the front end cannot reach through observed space near the drone made it search the unknown
+       space beyond until its node budget ran out: 150-230 ms of CPU (0.5-2 s of wall time on the shared
+       machine, with the trajectory server's heartbeat silent meanwhile); what it does find there is cut
+       at the first unobserved point anyway. The budget counts nodes created (those failures expanded 7-8,000
+       of 20,000); successful searches expanded at most 1,852 (p99 155) in the large-scale forest. -->
+  <param name="/planner/front_end/max_nodes" value="5000" unless="$(arg prior_map)"/>
   <param name="/planner/optimizer/min_clearance" value="0.45" unless="$(arg prior_map)"/>
   <param name="/camera_sim_node/depth_width" value="424" unless="$(arg prior_map)"/>
   <param name="/camera_sim_node/depth_height" value="240" unless="$(arg prior_map)"/>

@@ -74,8 +74,10 @@ KinodynamicAstar::KinodynamicAstar(const KinodynamicAstarConfig& config) : confi
       }
   nodes_.resize(config_.max_nodes);
   open_.reserve(static_cast<std::size_t>(config_.max_nodes) * inputs_.size() * config_.durations.size() / 4 + 16);
-  std::size_t table_size = 1;
-  while (table_size < 2 * static_cast<std::size_t>(config_.max_nodes)) table_size <<= 1;
+  std::size_t table_size = 2;
+  int table_bits = 1;
+  for (; table_size < 2 * static_cast<std::size_t>(config_.max_nodes); table_size <<= 1) ++table_bits;
+  table_shift_ = 64 - table_bits;
   table_keys_.resize(table_size);
   table_nodes_.resize(table_size);
   table_generation_.assign(table_size, 0);
@@ -151,16 +153,21 @@ std::int64_t KinodynamicAstar::cellKey(const Eigen::Vector3d& p) const {
   return (cell(p.x()) << 42) | (cell(p.y()) << 21) | cell(p.z());
 }
 
+std::size_t KinodynamicAstar::homeSlot(std::int64_t key) const {
+  // Fibonacci hashing: the product's high bits depend on every bit of the key. (Its low bits depend
+  // only on the key's low bits, the z cell, which put every node of a height level in one probe chain.)
+  return static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL) >> table_shift_);
+}
+
 int KinodynamicAstar::findNode(std::int64_t key) const {
-  for (std::size_t slot = std::hash<std::int64_t>{}(key * 0x9E3779B97F4A7C15LL) & table_mask_;;
-       slot = (slot + 1) & table_mask_) {
+  for (std::size_t slot = homeSlot(key);; slot = (slot + 1) & table_mask_) {
     if (table_generation_[slot] != generation_) return -1;
     if (table_keys_[slot] == key) return table_nodes_[slot];
   }
 }
 
 void KinodynamicAstar::insertNode(std::int64_t key, int node) {
-  std::size_t slot = std::hash<std::int64_t>{}(key * 0x9E3779B97F4A7C15LL) & table_mask_;
+  std::size_t slot = homeSlot(key);
   while (table_generation_[slot] == generation_) slot = (slot + 1) & table_mask_;
   table_generation_[slot] = generation_;
   table_keys_[slot] = key;

@@ -11,7 +11,6 @@ namespace active_hpe::planning {
 namespace {
 
 constexpr double kStill = 1e-6;      // m/s: slower counts as standing still
-constexpr double kMaxIntervals = 2000;  // knot spans of a plausible trajectory (the fit is cubic in them)
 
 // The constant-acceleration stretch between two profile samples.
 struct ProfileSegment {
@@ -31,6 +30,7 @@ void RetimingConfig::validate() const {
   require(limit_margin > 0.0 && limit_margin <= 1.0, "limit_margin must be in (0, 1]");
   require(sample_spacing > 0.0 && std::isfinite(sample_spacing), "sample_spacing must be finite and > 0");
   require(knot_span > 0.0 && std::isfinite(knot_span), "knot_span must be finite and > 0");
+  require(max_intervals >= 4, "max_intervals must be >= 4");
 }
 
 const char* toString(RetimingStatus status) {
@@ -112,7 +112,7 @@ RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfi
 
   // Uniform samples of the re-timed path, at the positions of the original spline.
   const double duration = time[n - 1];
-  if (!std::isfinite(duration) || duration > kMaxIntervals * config.knot_span) return result;
+  if (!std::isfinite(duration) || duration > config.max_intervals * config.knot_span) return result;
   const int intervals = std::max(4, static_cast<int>(std::ceil(duration / config.knot_span - 1e-9)));
   const double interval = duration > 0.0 ? duration / intervals : config.knot_span;
   Eigen::MatrixXd samples(3, intervals + 1);

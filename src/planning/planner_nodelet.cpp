@@ -143,7 +143,7 @@ class PlannerNodelet : public nodelet::Nodelet {
     const ros::Time now = ros::Time::now();
     if (now < last_replan_tick_) forgetTheOldClock(now);
     last_replan_tick_ = now;
-    heartbeat_pub_.publish(std_msgs::Empty());
+    publishHeartbeat();
     const auto map = mapping::MapRegistry::latest(node_config_.map_name);
     PlannerInputs inputs;
     if (odometry_stamp_) inputs.odometry_age = now.toSec() - *odometry_stamp_;
@@ -152,7 +152,7 @@ class PlannerNodelet : public nodelet::Nodelet {
     if (fsm_->update(inputs)) onStateChange(now);
     // Hovering because the subject was lost: hold (published on entry) until it is back.
     const bool subject_fresh = inputs.subject_age && *inputs.subject_age <= fsm_config_.subject_timeout;
-    if (fsm_->shouldPlan() && map && subject_fresh) replan(now, *map);
+    if (fsm_->shouldPlan() && map && subject_fresh) replan(now, *map, "timer");
   }
 
   // Sim time jumped back (a restarted simulator): the inputs' stamps and the executing trajectory belong
@@ -167,7 +167,8 @@ class PlannerNodelet : public nodelet::Nodelet {
     executing_.reset();
   }
 
-  void replan(const ros::Time& now, const mapping::MapSnapshot& map) {
+  // trigger: which check asked for it (diagnostics).
+  void replan(const ros::Time& now, const mapping::MapSnapshot& map, const char* trigger) {
     const double start_time = now.toSec() + node_config_.replan_latency;
     const VehicleState start = startState(start_time);
     const TrackingPlan plan = planner_->plan(start_time, start, *subject_, field_ ? &*field_ : nullptr, map);
@@ -180,9 +181,12 @@ class PlannerNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(2.0, "PlannerNodelet: no trajectory (%s; goal: %s)", toString(plan.path.status),
                             plan.goal_reason.c_str());
     }
-    publishDiagnostics(plan, now);
+    publishDiagnostics(plan, start, now, trigger);
     publishVisualization(plan, now);
   }
+
+  // Alive and planning: the trajectory server holds when this stops for heartbeat_timeout.
+  void publishHeartbeat() { heartbeat_pub_.publish(std_msgs::Empty()); }
 
   // Replanning starts from the trajectory being executed (continuity), unless the vehicle is far
   // from it (a disturbance, or the first plan): then from odometry.
@@ -237,7 +241,10 @@ class PlannerNodelet : public nodelet::Nodelet {
     if (!map || executingIsSafe(*map, now)) return;
     NODELET_WARN_THROTTLE(1.0, "PlannerNodelet: the trajectory ahead comes closer than %.2f m to an obstacle or "
                           "leaves the observed space: replanning", planner_->config().trajectory.optimizer.min_clearance);
-    if (subject_) replan(now, *map);
+    if (subject_) {
+      publishHeartbeat();  // a replan of its own between two of the timer's: the server waits for both
+      replan(now, *map, "safety");
+    }
     if (!executingIsSafe(*map, now)) publishHold(now);
   }
 
@@ -260,7 +267,7 @@ class PlannerNodelet : public nodelet::Nodelet {
   }
 
   // ---- diagnostics and rviz ----
-  void publishDiagnostics(const TrackingPlan& plan, const ros::Time& now) {
+  void publishDiagnostics(const TrackingPlan& plan, const VehicleState& start, const ros::Time& now, const char* trigger) {
     diagnostic_msgs::DiagnosticArray array;
     array.header.stamp = now;
     diagnostic_msgs::DiagnosticStatus status;
@@ -275,11 +282,16 @@ class PlannerNodelet : public nodelet::Nodelet {
       status.values.push_back(kv);
     };
     add("mode", toString(planner_->config().mode));
+    add("trigger", trigger);
     add("plan_status", toString(plan.path.status));
     add("front_end_status", toString(plan.path.front_end_status));
+    add("goal_ms", std::to_string(plan.goal_ms));
     add("front_end_ms", std::to_string(plan.front_end_ms));
+    add("front_end_expanded", std::to_string(plan.path.front_end_expanded));
+    add("goal_distance", plan.goal ? std::to_string((*plan.goal - start.position).norm()) : "none");
     add("optimization_ms", std::to_string(plan.optimization_ms));
     add("total_ms", std::to_string(plan.total_ms));
+    add("total_cpu_ms", std::to_string(plan.total_cpu_ms));
     add("min_clearance", std::to_string(plan.path.min_clearance));
     add("observed_stop", plan.path.observed_stop ? std::to_string(*plan.path.observed_stop) : "none");
     if (plan.decision) add("viewpoint_rank", std::to_string(plan.decision->rank));

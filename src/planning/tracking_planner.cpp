@@ -1,5 +1,7 @@
 #include "active_hpe/planning/tracking_planner.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -16,6 +18,13 @@ double wrapToPi(double angle) {
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+// The CPU time this thread has used, ms.
+double threadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 // The view angle of a fixed-view mode, from the subject's heading.
@@ -140,7 +149,13 @@ std::optional<Eigen::Vector3d> TrackingPlanner::fixedViewGoal(double view_angle,
 TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, const SubjectState& subject,
                                    const FieldObservation* field, const mapping::MapSnapshot& map) {
   const auto start = std::chrono::steady_clock::now();
+  const double start_cpu_ms = threadCpuMs();
   TrackingPlan plan;
+  const auto finish = [&]() {
+    plan.total_ms = elapsedMs(start);
+    plan.total_cpu_ms = threadCpuMs() - start_cpu_ms;
+    return plan;
+  };
   const Eigen::Vector3d predicted = subject.predict(time + config_.prediction_time);
   const FieldCost* pose_cost = nullptr;
   std::optional<PoseCost> active_cost;
@@ -171,10 +186,8 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     if (config_.mode == ViewMode::kActive)
       plan.goal_reason = std::string(field ? "the field is too old" : "no field yet") + "; default view: " + plan.goal_reason;
   }
-  if (!plan.goal) {
-    plan.total_ms = elapsedMs(start);
-    return plan;
-  }
+  plan.goal_ms = elapsedMs(start);
+  if (!plan.goal) return finish();
 
   PlanningProblem problem;
   problem.start_position = vehicle.position;
@@ -185,8 +198,7 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     const std::optional<Eigen::Vector3d> waypoint = waypointTowards(vehicle.position, *plan.goal, map);
     if (!waypoint) {
       plan.goal_reason += "; no free waypoint towards it";
-      plan.total_ms = elapsedMs(start);
-      return plan;
+      return finish();
     }
     problem.goal_position = *waypoint;
   }
@@ -201,8 +213,7 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     plan.trajectory = Trajectory{0, time, *plan.path.trajectory, std::nullopt, std::nullopt};
     addYawAndPitch(time, vehicle, subject, &*plan.trajectory);
   }
-  plan.total_ms = elapsedMs(start);
-  return plan;
+  return finish();
 }
 
 std::optional<Eigen::Vector3d> TrackingPlanner::waypointTowards(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,

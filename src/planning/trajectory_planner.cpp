@@ -58,6 +58,7 @@ PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid&
                                                    const AstarResult& front_end, const FieldCost* field) const {
   PlanResult result;
   result.front_end_status = front_end.status;
+  result.front_end_expanded = front_end.expanded_nodes;
   if (!front_end.ok()) return result;
 
   // At least 2 * degree + 1 control points, so that one is free: resample short paths finer.

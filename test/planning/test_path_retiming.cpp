@@ -165,12 +165,31 @@ TEST(PathRetiming, ATurnBackOnTheSpotIsFlownThroughARestNotForever) {
   EXPECT_NEAR(e.max_x, extremesOf(there_and_back).max_x, 0.05);  // still turns where the path does
 }
 
+TEST(PathRetiming, AProfileLongerThanTheFitsBoundIsRefusedNotFitted) {
+  // 10 m rest to rest takes 6.2 s (above): 32 knot spans of 0.2 s. The fit is cubic in the spans, so
+  // a profile beyond max_intervals is refused rather than solved for seconds.
+  const UniformBspline line = splineThrough(lineSamples(10.0, 20, [](double u) { return u * u * (3 - 2 * u); }), 1.0,
+                                            Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  RetimingConfig config = limits(2.0, 3.0);
+  const RetimingResult fitted = retimeAlongPath(line, config);
+  ASSERT_TRUE(fitted.ok());
+  EXPECT_LE(fitted.trajectory->numControlPoints(), config.max_intervals + 3);
+  config.max_intervals = 20;  // 4 s
+  EXPECT_EQ(retimeAlongPath(line, config).status, RetimingStatus::kInvalidInput);
+  // At 0.1 m/s the same path takes 110 s: 550 spans, more than the default allows (a 40 ms fit, and
+  // at 2000 spans 2 s).
+  EXPECT_EQ(retimeAlongPath(line, limits(0.1, 3.0)).status, RetimingStatus::kInvalidInput);
+}
+
 TEST(PathRetiming, ValidatesItsConfigAndInput) {
   RetimingConfig bad;
   bad.limit_margin = 0.0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
   bad = RetimingConfig();
   bad.normal_acceleration_share = 1.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = RetimingConfig();
+  bad.max_intervals = 3;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
   const UniformBspline flat(Eigen::MatrixXd::Zero(2, 6), 3, 0.1);
   EXPECT_EQ(retimeAlongPath(flat, RetimingConfig()).status, RetimingStatus::kInvalidInput);

@@ -110,6 +110,7 @@ class KinodynamicAstar {
                   double end_speed) const;
   // Node lookup by state cell: returns the node index or -1; insert stores it.
   std::int64_t cellKey(const Eigen::Vector3d& p) const;
+  std::size_t homeSlot(std::int64_t key) const;  // where the key's probe sequence starts
   int findNode(std::int64_t key) const;
   void insertNode(std::int64_t key, int node);
   AstarResult buildResult(AstarStatus status, int last_node, const CubicSegment* shot) const;
@@ -126,6 +127,7 @@ class KinodynamicAstar {
   std::vector<std::uint32_t> table_generation_;
   std::uint32_t generation_ = 0;
   std::size_t table_mask_ = 0;
+  int table_shift_ = 63;  // 64 - log2(table size)
 };
 
 }  // namespace active_hpe::planning

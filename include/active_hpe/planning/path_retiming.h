@@ -27,13 +27,18 @@ struct RetimingConfig {
   double limit_margin = 0.9;                // the profile aims at this fraction of both limits, in (0, 1]
   double sample_spacing = 0.05;             // m of arc between profile samples
   double knot_span = 0.2;                   // s: at most this between the fitted spline's knots
+  // Knot spans the fitted trajectory may have: the fit (and the planner's yaw and pitch fits on the
+  // same knots) is a dense least-squares solve, cubic in them (300: about 5 ms each on this machine's
+  // core, 2000: 2 s). A longer profile (60 s at 0.2 s: never a trajectory of the local map) is refused.
+  int max_intervals = 300;
   void validate() const;                    // throws std::invalid_argument naming the bad field
 };
 
 enum class RetimingStatus {
   kSuccess,
   kCannotStop,    // the start speed is too high to stop by stop_at within the limits
-  kInvalidInput,  // not a 3-D spline, or a profile too long to fit (never for a path of plausible length)
+  kInvalidInput,  // not a 3-D spline, or a profile too long to fit (max_intervals; never for a path of
+                  // plausible length)
 };
 
 const char* toString(RetimingStatus status);

@@ -70,7 +70,9 @@ struct TrackingPlan {
   std::optional<Eigen::Vector3d> goal;    // empty: no usable viewpoint
   std::string goal_reason;
   std::optional<ViewpointDecision> decision;  // active mode with a field
-  double front_end_ms = 0.0, optimization_ms = 0.0, total_ms = 0.0;  // wall time, for diagnostics only
+  // For diagnostics only: wall time of the stages (the goal: viewpoint selection and the P-ESDF), and
+  // the CPU time this thread spent on the whole plan (unaffected by other processes on a shared machine).
+  double goal_ms = 0.0, front_end_ms = 0.0, optimization_ms = 0.0, total_ms = 0.0, total_cpu_ms = 0.0;
   bool ok() const { return trajectory.has_value(); }
 };
 

@@ -54,6 +54,7 @@ const char* toString(PlanStatus status);
 struct PlanResult {
   PlanStatus status = PlanStatus::kFrontEndFailed;
   AstarStatus front_end_status = AstarStatus::kNoPath;
+  int front_end_expanded = 0;                // nodes the front end expanded
   OptimizationStatus optimization_status = OptimizationStatus::kInvalidInput;
   std::optional<UniformBspline> trajectory;  // set on success only
   double min_clearance = 0.0;                // m, of the optimizer's dense check
