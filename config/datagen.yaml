@@ -5,6 +5,13 @@ task:
   seed: 0
   shadows: true
   hpe_min_visibility: 0.0    # BlazePose landmarks below this visibility count as missing
+  # static: BlazePose in static-image mode on each view's image; video: as hpe_node runs it in flight,
+  # in video (tracking) mode on a clip of the person's motion ending on the pose, camera fixed at the
+  # view; the target is the error of the clip's last frame (src/active_hpe/datagen/render_task.py).
+  hpe_mode: static
+  clip:
+    frames: 6                # ~0.33 s of motion at 15 Hz; a video-mode view costs ~frames x a static one
+    rate_hz: 15.0
   grid:                      # DESIGN.md: 24 azimuths x 3 elevations (15 deg steps; 0, 20, 40 deg)
     num_azimuth: 24
     elevations_deg: [0.0, 20.0, 40.0]

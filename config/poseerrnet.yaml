@@ -13,6 +13,8 @@ training:
   weight_decay: 0.00001
   huber_delta: 0.0           # 0: mean squared error; > 0: Huber loss (misses pull less)
   keypoint_noise: 0.01       # spine lengths
+  keypoint_noise_low_confidence: 0.0   # + this x (1 - confidence); measured BlazePose jitter: 0.029 (training.py)
+  keypoint_noise_tail: 0.0   # log-normal spread of each keypoint's noise; measured: 0.9
   confidence_noise: 0.05
   mirror: true               # also train on mirror images (left <-> right, azimuths reversed)
   seed: 0

@@ -5,7 +5,7 @@ from dataclasses import asdict, dataclass, field, fields
 from ..camera import PinholeCamera
 from ..hemisphere import HemisphereGrid
 from .pose_sampler import PoseSamplerConfig
-from .render_task import RenderTaskConfig
+from .render_task import ClipConfig, RenderTaskConfig
 
 
 @dataclass
@@ -39,6 +39,7 @@ def config_from_dict(description):
     grid = task.pop("grid", None)
     camera = task.pop("camera", None)
     sampler = task.pop("sampler", None)
+    clip = task.pop("clip", None)
     if grid is not None:
         grid = dict(grid)
         if "elevations_deg" in grid:
@@ -46,6 +47,8 @@ def config_from_dict(description):
         task["grid"] = _build(HemisphereGrid, grid, "task.grid")
     if camera is not None:
         task["camera"] = _build(PinholeCamera, camera, "task.camera")
+    if clip is not None:
+        task["clip"] = _build(ClipConfig, clip, "task.clip")
     if sampler is not None:
         sampler = dict(sampler)
         for name in ("sun_elevation_deg", "sun_intensity", "ambient_intensity", "checker_size"):

@@ -8,6 +8,7 @@ settings and --seed, not on --workers or --backend.
 
 Examples:
   scripts/generate_dataset --output output/datasets/hemi_v1 --num-poses 1000 --workers 2
+  scripts/generate_dataset --output output/datasets/hemi_video --hpe-mode video   # flight-like targets
   scripts/generate_dataset --output out/d --backend ray --address auto --workers 64
 """
 
@@ -24,7 +25,7 @@ from ..human.body import default_assets_path
 from .backends import BACKENDS
 from .config import config_from_dict, config_to_dict
 from .dataset import make_metadata
-from .render_task import GENERATOR_VERSION, HPE_BACKEND, HemisphereRenderTask
+from .render_task import GENERATOR_VERSION, HPE_MODES, HemisphereRenderTask, hpe_backend_description
 from .runner import ShardPlan, generate
 
 ASSETS_VARIABLE = "ACTIVE_HPE_BODY_ASSETS"   # where active_hpe.human.body looks for the body assets first
@@ -40,6 +41,10 @@ def parse_args(argv):
     parser.add_argument("--num-poses", type=int, help="poses to generate (overrides the config)")
     parser.add_argument("--poses-per-shard", type=int, help="poses per shard file (overrides the config)")
     parser.add_argument("--seed", type=int, help="random seed of every pose (overrides the config)")
+    parser.add_argument("--hpe-mode", choices=HPE_MODES,
+                        help="static: BlazePose on each view's image alone; video: on a short tracked clip of the "
+                             "person's motion ending on the pose, as hpe_node runs it in flight (overrides the config)")
+    parser.add_argument("--clip-frames", type=int, help="frames per view clip in video mode (overrides the config)")
     parser.add_argument("--workers", type=int, default=1, help="parallel worker processes / Ray actors (default 1)")
     parser.add_argument("--backend", choices=BACKENDS, default="local", help="local processes or a Ray cluster")
     parser.add_argument("--address", help="Ray cluster address (auto, host:6379, ray://host:10001); "
@@ -56,8 +61,13 @@ def load_config(args):
     for key, value in (("num_poses", args.num_poses), ("poses_per_shard", args.poses_per_shard)):
         if value is not None:
             description[key] = value
+    task = description.setdefault("task", {})
     if args.seed is not None:
-        description.setdefault("task", {})["seed"] = args.seed
+        task["seed"] = args.seed
+    if args.hpe_mode is not None:
+        task["hpe_mode"] = args.hpe_mode
+    if args.clip_frames is not None:
+        task.setdefault("clip", {})["frames"] = args.clip_frames
     return config_from_dict(description)
 
 
@@ -80,7 +90,7 @@ def main(argv=None):
     task = config.task
     settings = config_to_dict(config)
     settings.pop("num_poses")
-    metadata = make_metadata(task.grid, task.camera, source="render", seed=task.seed, hpe_backend=HPE_BACKEND,
+    metadata = make_metadata(task.grid, task.camera, source="render", seed=task.seed, hpe_backend=hpe_backend_description(task),
                              generator_version=GENERATOR_VERSION, settings=settings)
     plan = ShardPlan(config.num_poses, config.poses_per_shard)
     try:

@@ -21,7 +21,7 @@ from ..hemisphere import HemisphereGrid
 from .dataset import make_metadata, write_metadata, write_shard
 from .multiview_import import (IMPORT_VERSION, UP_AXES, ImportConfig, estimate_keypoints, import_capture,
                                read_keypoints, read_transforms)
-from .render_task import HPE_BACKEND
+from .render_task import STATIC_HPE_BACKEND
 
 
 def parse_args(argv):
@@ -31,7 +31,7 @@ def parse_args(argv):
     parser.add_argument("--output", required=True, type=Path, help="dataset folder to write (must be new)")
     parser.add_argument("--annotations", default="annotations.json", help="label file name inside each capture")
     parser.add_argument("--estimates", default="estimates.json", help="HPE output file name inside each capture")
-    parser.add_argument("--hpe-backend", default=HPE_BACKEND,
+    parser.add_argument("--hpe-backend", default=STATIC_HPE_BACKEND,
                         help="what produced estimates.json (recorded in dataset.json)")
     parser.add_argument("--up", choices=sorted(UP_AXES), default="z", help="world up axis of the captures")
     parser.add_argument("--num-azimuth", type=int, default=24)
@@ -64,7 +64,7 @@ def main(argv=None):
             else:
                 if estimator is None:
                     from ..hpe.blazepose import BlazePoseEstimator
-                    estimator, hpe_backend = BlazePoseEstimator(static_image_mode=True), HPE_BACKEND
+                    estimator, hpe_backend = BlazePoseEstimator(static_image_mode=True), STATIC_HPE_BACKEND
                 estimates = estimate_keypoints(folder, views, estimator)
             annotations = read_keypoints(folder / args.annotations, views) if (folder / args.annotations).exists() else None
             records.append(import_capture(views, estimates, annotations, config, pose_id))

@@ -7,7 +7,8 @@ gestures of the motion library (active_hpe.human.poses.GESTURES: raise the right
 wave, crouch, arms crossed, point, the static challenging pose, standing), each jittered a little so
 that no two samples are the same.
 Pose i depends only on (seed, i): any worker can draw any pose and the dataset does not depend on the
-schedule.
+schedule. Each sample also carries its motion (PoseMotion): the poses of the seconds before it, for
+the clips of the video-mode (flight-like) targets.
 """
 
 from dataclasses import dataclass, field
@@ -15,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ..human.motion import NOMINAL_SPEED, NOMINAL_STRIDE
 from ..human.poses import GESTURES, PoseSpec, relaxed_arms, walking
 from ..render.renderer import Background, Lighting
 
@@ -80,19 +82,6 @@ class PoseSamplerConfig:
                 raise ValueError(f"PoseSamplerConfig.{name} must be a range (lo, hi) within [{low}, {high}], got {value}")
 
 
-@dataclass(frozen=True)
-class PoseSample:
-    pose_index: int
-    source: str
-    spec: PoseSpec
-    body_shape: int
-    appearance_seed: int
-    heading: float           # rad, world yaw the person faces
-    camera_distance: float   # m
-    lighting: Lighting
-    background: Background
-
-
 def _uniform_deg(rng, limits):
     return np.radians(rng.uniform(*limits))
 
@@ -156,14 +145,75 @@ def reach_pose(rng):
     return PoseSpec(spec.directions, spine_bend=(0.0, np.radians(rng.uniform(0.0, 30.0)), 0.0))
 
 
+@dataclass(frozen=True)
+class Jitter:
+    """The small random turn of a library pose: a rotation vector per aimed segment, spine and neck offsets."""
+    segments: dict
+    spine: np.ndarray
+    neck: np.ndarray
+
+    def apply(self, spec):
+        directions = {bone: Rotation.from_rotvec(self.segments[bone]).apply(np.asarray(d, dtype=np.float64))
+                      for bone, d in spec.directions.items()}
+        return PoseSpec(directions, spine_bend=tuple(np.asarray(spec.spine_bend) + self.spine),
+                        neck_bend=tuple(np.asarray(spec.neck_bend) + self.neck))
+
+
+def draw_jitter(rng, bones, jitter_deg):
+    sigma = np.radians(jitter_deg)
+    segments = {bone: rng.normal(0.0, sigma, 3) for bone in bones}
+    return Jitter(segments, spine=rng.normal(0.0, 0.5 * sigma, 3), neck=rng.normal(0.0, sigma, 3))
+
+
 def jittered(rng, spec, jitter_deg):
     """A library pose with every aimed segment turned by a small random rotation."""
-    sigma = np.radians(jitter_deg)
-    directions = {bone: Rotation.from_rotvec(rng.normal(0.0, sigma, 3)).apply(np.asarray(d, dtype=np.float64))
-                  for bone, d in spec.directions.items()}
-    spine = np.asarray(spec.spine_bend) + rng.normal(0.0, 0.5 * sigma, 3)
-    neck = np.asarray(spec.neck_bend) + rng.normal(0.0, sigma, 3)
-    return PoseSpec(directions, spine_bend=tuple(spine), neck_bend=tuple(neck))
+    return draw_jitter(rng, spec.directions, jitter_deg).apply(spec)
+
+
+def gait_cadence(amplitude):
+    """Gait cycles per second of the walk cycle at this amplitude, as active_hpe.human.motion walks it
+    (amplitude = speed / nominal speed, the stride shortening with the speed down to half of it)."""
+    return NOMINAL_SPEED * amplitude / (NOMINAL_STRIDE * max(amplitude, 0.5))
+
+
+@dataclass(frozen=True)
+class PoseMotion:
+    """The person's motion around a sampled pose, for clips that end on it: spec_at(dt) is the pose dt
+    seconds from the sample (dt <= 0 before it) and spec_at(0) is the sample's own pose.
+
+    walk / turn follow the gait cycle at the sampled amplitude, gestures their own time course (a wave
+    waves; a held pose stays still); random and reach poses have no motion of their own and are held.
+    """
+    source: str
+    held: PoseSpec = None         # random / reach: the pose itself
+    time: float = 0.0             # gait phase (walk / turn) or gesture time (s) of the sample
+    amplitude: float = 1.0
+    lean: float = 0.0
+    jitter: Jitter = None
+
+    def spec_at(self, dt):
+        if self.held is not None:
+            return self.held
+        if self.source in ("walk", "turn"):
+            spec = walking((self.time + dt * gait_cadence(self.amplitude)) % 1.0, amplitude=self.amplitude,
+                           lean=self.lean)
+        else:
+            spec = GESTURES[self.source](self.time + dt)
+        return self.jitter.apply(spec)
+
+
+@dataclass(frozen=True)
+class PoseSample:
+    pose_index: int
+    source: str
+    spec: PoseSpec           # = motion.spec_at(0)
+    motion: PoseMotion
+    body_shape: int
+    appearance_seed: int
+    heading: float           # rad, world yaw the person faces
+    camera_distance: float   # m
+    lighting: Lighting
+    background: Background
 
 
 def _lighting(rng, config):
@@ -200,22 +250,26 @@ class PoseSampler:
     def rng(self, pose_index):
         return np.random.default_rng(np.random.SeedSequence([self.seed, int(pose_index)]))
 
-    def spec_for(self, rng, source):
+    def motion_for(self, rng, source):
         if source == "random":
-            return random_pose(rng, self.config.standing_leg_probability)
+            return PoseMotion(source, held=random_pose(rng, self.config.standing_leg_probability))
         if source == "reach":
-            return reach_pose(rng)
+            return PoseMotion(source, held=reach_pose(rng))
         if source in ("walk", "turn"):
             lean = rng.uniform(-0.15, 0.15) if source == "turn" else 0.0
-            spec = walking(rng.uniform(), amplitude=rng.uniform(0.4, 1.0), lean=lean)
+            phase, amplitude = rng.uniform(), rng.uniform(0.4, 1.0)
+            timing = dict(time=phase, amplitude=amplitude, lean=lean)
+            spec = walking(phase, amplitude=amplitude, lean=lean)
         else:
-            spec = GESTURES[source](rng.uniform(0.0, 2.0))
-        return jittered(rng, spec, self.config.library_jitter_deg)
+            time = rng.uniform(0.0, 2.0)
+            spec, timing = GESTURES[source](time), dict(time=time)
+        return PoseMotion(source, jitter=draw_jitter(rng, spec.directions, self.config.library_jitter_deg), **timing)
 
     def sample(self, pose_index):
         rng = self.rng(pose_index)
         source = self._sources[rng.choice(len(self._sources), p=self._probabilities)]
-        return PoseSample(pose_index=int(pose_index), source=source, spec=self.spec_for(rng, source),
+        motion = self.motion_for(rng, source)
+        return PoseSample(pose_index=int(pose_index), source=source, spec=motion.spec_at(0.0), motion=motion,
                           body_shape=int(rng.integers(self.num_body_shapes)),
                           appearance_seed=int(rng.integers(2**31 - 1)),
                           heading=float(rng.uniform(0.0, 2.0 * np.pi)),

@@ -41,6 +41,10 @@ class BlazePoseEstimator:
         xy[missing], confidence[missing] = np.nan, 0.0
         return with_neck(xy, confidence)
 
+    def reset(self):
+        """Forgets the tracked person (video mode): the next image is detected anew, as by a new estimator."""
+        self._pose.reset()
+
     def close(self):
         self._pose.close()
 

@@ -25,6 +25,12 @@ class TrainConfig:
     # a second HPE run on a slightly different image would give.
     keypoint_noise: float = 0.01
     confidence_noise: float = 0.05
+    # To match BlazePose's own jitter (measured on the robustness frames: a rerun on the image shifted
+    # by 0-5 px moves a keypoint a median 0.014 spine lengths at confidence >= 0.95 and 0.038 below 0.5,
+    # p90 4x the median): the std of a keypoint is keypoint_noise + keypoint_noise_low_confidence *
+    # (1 - its confidence), times exp(keypoint_noise_tail * N(0, 1)) drawn per keypoint (heavy tail).
+    keypoint_noise_low_confidence: float = 0.0
+    keypoint_noise_tail: float = 0.0
     # Also train on every sample's mirror image (left <-> right, azimuths reversed): HPE error is
     # statistically mirror-symmetric, and it doubles what a small dataset shows.
     mirror: bool = True
@@ -39,7 +45,8 @@ class TrainConfig:
                 raise ValueError(f"TrainConfig.{name} must be >= 1, got {getattr(self, name)}")
         if not self.learning_rate > 0:
             raise ValueError(f"TrainConfig.learning_rate must be > 0, got {self.learning_rate}")
-        for name in ("weight_decay", "huber_delta", "keypoint_noise", "confidence_noise"):
+        for name in ("weight_decay", "huber_delta", "keypoint_noise", "confidence_noise",
+                     "keypoint_noise_low_confidence", "keypoint_noise_tail"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"TrainConfig.{name} must be >= 0, got {getattr(self, name)}")
         if not isinstance(self.mirror, bool):
@@ -96,10 +103,12 @@ def predict(model, features, batch_size=4096):
 
 def _augment(x, config, generator):
     detected = x[:, CONFIDENCES] > 0
-    coordinate_mask = detected.repeat_interleave(2, dim=1).float()
+    std = (config.keypoint_noise + config.keypoint_noise_low_confidence * (1.0 - x[:, CONFIDENCES])) * detected
     x = x.clone()
-    x[:, COORDINATES] += config.keypoint_noise * coordinate_mask * torch.randn(
-        x.shape[0], coordinate_mask.shape[1], generator=generator)
+    noise = torch.randn(x.shape[0], 2 * detected.shape[1], generator=generator)
+    if config.keypoint_noise_tail > 0:
+        std = std * torch.exp(config.keypoint_noise_tail * torch.randn(std.shape, generator=generator))
+    x[:, COORDINATES] += std.repeat_interleave(2, dim=1) * noise
     jitter = 1.0 + config.confidence_noise * torch.randn(x.shape[0], detected.shape[1], generator=generator)
     x[:, CONFIDENCES] = torch.where(detected, (x[:, CONFIDENCES] * jitter).clamp(1e-3, 1.0), x[:, CONFIDENCES])
     return x
