@@ -28,11 +28,18 @@ bool TrajectoryServer::setTrajectory(Trajectory trajectory, std::string* reason)
     if (reason) *reason = "the position spline is not 3-D";
     return false;
   }
-  if (trajectory_ && trajectory.id <= trajectory_->id) {
-    if (reason) *reason = "trajectory id " + std::to_string(trajectory.id) + " is not newer than " + std::to_string(trajectory_->id);
+  const std::optional<Trajectory>& newest = next_ ? next_ : trajectory_;
+  if (newest && trajectory.id <= newest->id) {
+    if (reason) *reason = "trajectory id " + std::to_string(trajectory.id) + " is not newer than " + std::to_string(newest->id);
     return false;
   }
+  if (trajectory_ && !holding_) {
+    next_ = std::move(trajectory);
+    return true;
+  }
+  // Nothing to follow until then (first trajectory, or holding): take it now.
   trajectory_ = std::move(trajectory);
+  next_.reset();
   holding_ = false;
   return true;
 }
@@ -41,6 +48,7 @@ void TrajectoryServer::onHeartbeat(double time) { last_heartbeat_ = time; }
 
 void TrajectoryServer::reset() {
   trajectory_.reset();
+  next_.reset();
   last_heartbeat_.reset();
   last_command_.reset();
   holding_ = false;
@@ -49,6 +57,10 @@ void TrajectoryServer::reset() {
 std::optional<Command> TrajectoryServer::commandAt(double time) {
   if (last_command_ && time < last_command_time_) reset();
   if (!trajectory_) return std::nullopt;
+  if (next_ && time >= next_->start_time) {
+    trajectory_ = std::move(next_);
+    next_.reset();
+  }
 
   const bool heartbeat_lost = !last_heartbeat_ || time - *last_heartbeat_ > config_.heartbeat_timeout;
   if (heartbeat_lost && !holding_ && last_command_) holding_ = true;

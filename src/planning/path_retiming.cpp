@@ -42,17 +42,18 @@ const char* toString(RetimingStatus status) {
   return "unknown";
 }
 
-RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfig& config, std::optional<double> stop_at) {
-  config.validate();
+namespace {
+
+// The speed profile at `margin` of both limits, fitted (see the header); the spline's status otherwise.
+RetimingResult fitProfile(const UniformBspline& spline, const SampledPath& path, const RetimingConfig& config,
+                          double margin, std::optional<double> stop_at) {
   RetimingResult result;
-  if (spline.dimension() != 3) return result;
-  const SampledPath path = samplePath(spline, config.sample_spacing);
   int n = path.size();
   if (stop_at)
     while (n > 1 && path.arc_lengths[n - 1] > *stop_at) --n;
   const bool truncated = n < path.size();
-  const double max_velocity = config.limit_margin * config.max_velocity;
-  const double max_acceleration = config.limit_margin * config.max_acceleration;
+  const double max_velocity = margin * config.max_velocity;
+  const double max_acceleration = margin * config.max_acceleration;
 
   // Speed ceilings from the velocity limit and the curvature; the tangential acceleration each
   // sample has left once turning at its ceiling speed took its share. A start faster than the
@@ -135,11 +136,38 @@ RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfi
   const Eigen::VectorXd end_velocity = speed[n - 1] * path.directions[n - 1];
   const Eigen::VectorXd start_acceleration = acceleration_at(0, n > 1 ? segment(0).acceleration : 0.0);
   const Eigen::VectorXd end_acceleration = acceleration_at(n - 1, n > 1 ? segment(n - 2).acceleration : 0.0);
-  const UniformBspline fitted =
+  result.trajectory =
       UniformBspline::fit(samples, interval, start_velocity, start_acceleration, end_velocity, end_acceleration);
   result.status = RetimingStatus::kSuccess;
-  result.trajectory = fitted.reallocatedForLimits(config.max_velocity, config.max_acceleration);
   result.length = path.arc_lengths[n - 1];
+  return result;
+}
+
+}  // namespace
+
+RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfig& config, std::optional<double> stop_at) {
+  config.validate();
+  if (spline.dimension() != 3) return RetimingResult{};
+  const SampledPath path = samplePath(spline, config.sample_spacing);
+  // Where the fit's convex-hull bound still exceeds a limit, the profile is made slower and fitted
+  // again rather than slowing the fit uniformly: that would also scale the start velocity, the
+  // vehicle's own, and the tracking controller would meet a velocity step at every replan.
+  constexpr int kRefits = 4;
+  double margin = config.limit_margin;
+  RetimingResult result = fitProfile(spline, path, config, margin, stop_at);
+  if (!result.ok()) return result;
+  double scale = result.trajectory->timeScaleForLimits(config.max_velocity, config.max_acceleration);
+  for (int refit = 0; refit < kRefits && scale > 1.0; ++refit) {
+    margin /= scale * scale;  // velocities scale with 1 / scale, accelerations with its square
+    RetimingResult slower = fitProfile(spline, path, config, margin, stop_at);
+    if (!slower.ok()) break;  // e.g. braking too gently now to stop in time: keep the faster profile
+    const double slower_scale = slower.trajectory->timeScaleForLimits(config.max_velocity, config.max_acceleration);
+    if (slower_scale >= scale) break;  // the excess is at the start itself, where the profile is fixed
+    result = std::move(slower);
+    scale = slower_scale;
+  }
+  // The last resort (the start itself beyond what the limits allow): the uniform slow-down.
+  if (scale > 1.0) result.trajectory = result.trajectory->reallocatedForLimits(config.max_velocity, config.max_acceleration);
   return result;
 }
 

@@ -85,6 +85,35 @@ TEST(TrajectoryServer, HoldsPositionWhenTheHeartbeatStops) {
   EXPECT_EQ(server.commandAt(0.9)->status, TrajectoryStatus::kReady);
 }
 
+// The planner starts each replan replan_latency ahead of now, from the state the current trajectory
+// reaches then: until that start the current one stays in command (taking the new one at once froze
+// the setpoint at its start state, 64% of all setpoints in a dense-forest run, 0.17 m median error).
+TEST(TrajectoryServer, FollowsTheCurrentTrajectoryUntilTheNextOneStarts) {
+  TrajectoryServer server;
+  const Trajectory current = straightLine(1, 0.0, 2.0);
+  ASSERT_TRUE(server.setTrajectory(current));
+  server.onHeartbeat(1.0);
+  ASSERT_TRUE(server.commandAt(1.0));
+  ASSERT_TRUE(server.setTrajectory(straightLine(2, 1.05, 1.0)));
+  for (const double time : {1.01, 1.02, 1.04}) {
+    const auto command = server.commandAt(time);
+    ASSERT_TRUE(command);
+    EXPECT_EQ(command->trajectory_id, 1) << "at " << time;
+    EXPECT_NEAR((command->position - current.position.evaluate(time)).norm(), 0.0, 1e-9) << "at " << time;
+    EXPECT_NEAR(command->velocity.x(), 2.0, 1e-9) << "at " << time;
+  }
+  const auto switched = server.commandAt(1.06);
+  ASSERT_TRUE(switched);
+  EXPECT_EQ(switched->trajectory_id, 2);
+  EXPECT_NEAR(switched->position.x(), 1.0 * (0.01 + 0.5), 1e-9);
+  // A newer replan that arrives before the pending one started replaces it; older ids stay refused.
+  ASSERT_TRUE(server.setTrajectory(straightLine(3, 1.2, 3.0)));
+  ASSERT_TRUE(server.setTrajectory(straightLine(4, 1.25, 4.0)));
+  EXPECT_FALSE(server.setTrajectory(straightLine(3, 1.3, 3.0)));
+  EXPECT_EQ(server.commandAt(1.22)->trajectory_id, 2);
+  EXPECT_EQ(server.commandAt(1.25)->trajectory_id, 4);
+}
+
 TEST(TrajectoryServer, RefusesTrajectoriesThatAreNotNewer) {
   TrajectoryServer server;
   ASSERT_TRUE(server.setTrajectory(straightLine(5, 0.0, 1.0)));

@@ -194,3 +194,34 @@ TEST(PathRetiming, ValidatesItsConfigAndInput) {
   const UniformBspline flat(Eigen::MatrixXd::Zero(2, 6), 3, 0.1);
   EXPECT_EQ(retimeAlongPath(flat, RetimingConfig()).status, RetimingStatus::kInvalidInput);
 }
+
+// Replanning starts each trajectory from the state the vehicle is in: the re-timed trajectory must
+// start at that velocity. A uniform slow-down of the fit (when its convex-hull bound exceeds a limit)
+// scaled the start velocity too: 54 % of the replans of a dense-forest run started >3 % slower than
+// the trajectory they replaced (up to 0.9 m/s of velocity step), and those steps were the vehicle's
+// largest tracking errors.
+TEST(PathRetiming, KeepsTheStartVelocityOfTheVehicle) {
+  const RetimingConfig config = limits(2.5, 3.0);
+  // Bends the start speed can enter within the limits (a sharper one right ahead of a fast vehicle
+  // can only be flown slower from the start: the uniform slow-down remains the last resort).
+  for (const double start_speed : {1.0, 1.5, 2.0}) {
+    for (const double bend : {0.0, 0.5, 1.0}) {
+      // Moving along +x at start_speed (the samples' pace), then a bend of `bend` m sideways over 4 m.
+      Eigen::MatrixXd samples(3, 21);
+      for (int k = 0; k <= 20; ++k) {
+        const double u = k / 20.0;
+        samples.col(k) = Eigen::Vector3d(4.0 * u, bend * u * u * (3 - 2 * u), 1.5);
+      }
+      const Eigen::Vector3d start_velocity(start_speed, 0.0, 0.0);
+      const UniformBspline path = splineThrough(samples, 0.2 / start_speed, start_velocity, start_velocity);
+      const RetimingResult result = retimeAlongPath(path, config);
+      ASSERT_TRUE(result.ok()) << toString(result.status);
+      const Eigen::Vector3d flown_start = result.trajectory->evaluateDerivative(0.0, 1);
+      EXPECT_LT((flown_start - path.evaluateDerivative(0.0, 1)).norm(), 0.01 * start_speed)
+          << "start speed " << start_speed << ", bend " << bend << ": starts at " << flown_start.transpose();
+      const Extremes e = extremesOf(*result.trajectory);
+      EXPECT_LE(e.speed, config.max_velocity * 1.001);
+      EXPECT_LE(e.acceleration, config.max_acceleration * 1.001);
+    }
+  }
+}

@@ -38,8 +38,10 @@ class TrajectoryServer {
  public:
   explicit TrajectoryServer(const TrajectoryServerConfig& config = {});
 
-  // Takes a new trajectory unless its id is not newer than the current one (a reordered or
-  // repeated message); `reason` says why it was refused.
+  // Takes a new trajectory unless its id is not newer than the newest one (a reordered or
+  // repeated message); `reason` says why it was refused. The one being followed stays in command
+  // until the new one's start time: the planner starts a replan that far ahead, from the state the
+  // current one reaches then (following it early would freeze the setpoint at that future state).
   bool setTrajectory(Trajectory trajectory, std::string* reason = nullptr);
   void onHeartbeat(double time);
 
@@ -55,7 +57,8 @@ class TrajectoryServer {
   void reset();
 
   TrajectoryServerConfig config_;
-  std::optional<Trajectory> trajectory_;
+  std::optional<Trajectory> trajectory_;  // being followed
+  std::optional<Trajectory> next_;        // the newest one received, followed from its start time on
   std::optional<double> last_heartbeat_;
   std::optional<Command> last_command_;
   double last_command_time_ = 0.0;

@@ -11,7 +11,9 @@
 //     speed, or at rest at `stop_at` metres of arc, where the new trajectory then ends.
 // The re-timed samples are fitted with a uniform cubic B-spline (UniformBspline::fit) whose boundary
 // derivatives are those of the new profile; should the fit's convex-hull bound still exceed a limit
-// (the profile aims at limit_margin of them), it is slowed uniformly by the small factor needed.
+// (the profile aims at limit_margin of them), a slower profile is fitted again, so that the
+// trajectory still starts at the spline's start velocity (the vehicle's); only a start beyond the
+// limits themselves makes it slow the fit uniformly by the factor needed.
 
 #include <optional>
 #include <string>
