@@ -148,13 +148,22 @@ RetimingResult fitProfile(const UniformBspline& spline, const SampledPath& path,
 RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfig& config, std::optional<double> stop_at) {
   config.validate();
   if (spline.dimension() != 3) return RetimingResult{};
-  const SampledPath path = samplePath(spline, config.sample_spacing);
+  SampledPath path = samplePath(spline, config.sample_spacing);
   // Where the fit's convex-hull bound still exceeds a limit, the profile is made slower and fitted
   // again rather than slowing the fit uniformly: that would also scale the start velocity, the
   // vehicle's own, and the tracking controller would meet a velocity step at every replan.
   constexpr int kRefits = 4;
   double margin = config.limit_margin;
   RetimingResult result = fitProfile(spline, path, config, margin, stop_at);
+  // A path of only a few samples (shorter than a few sample spacings: the hop to the viewpoint the
+  // vehicle hovers at) whose profile failed is sampled finer: two ends at rest leave no sample where
+  // it could move. The finer spacing keeps the count bounded (it grows as the spacing shrinks).
+  constexpr int kMinSegments = 8, kMaxSamples = 4096;
+  const double length = path.arc_lengths.back();
+  if (result.status == RetimingStatus::kInvalidInput && path.size() <= kMinSegments && length > 0.0) {
+    path = samplePath(spline, std::max(length / (2 * kMinSegments), config.sample_spacing * path.size() / kMaxSamples));
+    result = fitProfile(spline, path, config, margin, stop_at);
+  }
   if (!result.ok()) return result;
   double scale = result.trajectory->timeScaleForLimits(config.max_velocity, config.max_acceleration);
   for (int refit = 0; refit < kRefits && scale > 1.0; ++refit) {

@@ -71,6 +71,26 @@ TEST(PathRetiming, AStraightRestToRestPathIsFlownNearlyTimeOptimally) {
   EXPECT_NEAR(result.length, 10.0, 0.01);
 }
 
+TEST(PathRetiming, APathShorterThanASampleSpacingIsFlownFromRestToRest) {
+  // A hop of 0.1 mm to 4 cm (the profile samples every 5 cm), at rest at both ends: the planner's
+  // replans while it hovers at its viewpoint. They had been refused as a degenerate profile.
+  const RetimingConfig config = limits(2.0, 3.0);
+  for (double length : {1e-4, 0.01, 0.04}) {
+    const UniformBspline hop = splineThrough(lineSamples(length, 4, [](double u) { return u * u * (3 - 2 * u); }), 0.2,
+                                             Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    const RetimingResult result = retimeAlongPath(hop, config);
+    ASSERT_TRUE(result.ok()) << length << " m: " << toString(result.status);
+    const UniformBspline& fast = *result.trajectory;
+    // Accelerating half way and braking: 2 sqrt(length / a) at the limit, 0.12 s for 1 cm.
+    EXPECT_LT(fast.duration(), 0.5) << length << " m";
+    EXPECT_NEAR(fast.evaluate(fast.duration()).x(), length, 1e-3) << length << " m";
+    EXPECT_LT(fast.evaluateDerivative(fast.duration(), 1).norm(), 1e-2) << length << " m";
+    const Extremes e = extremesOf(fast);
+    EXPECT_LE(e.acceleration, config.max_acceleration * 1.001) << length << " m";
+    EXPECT_LE(e.max_x, length + 1e-3) << length << " m";
+  }
+}
+
 TEST(PathRetiming, SlowsOnlyWhereTheLimitIsExceededUnlikeAUniformScale) {
   // The first half at 0.5 m/s, the second at 5 m/s: a uniform slow-down makes the first half crawl.
   const UniformBspline uneven = splineThrough(
