@@ -29,6 +29,8 @@ class WorldClosedLoopTest(unittest.TestCase):
         self.world = load_world(rospy.get_param("~world_file"))
         self.collision_radius = rospy.get_param("/quadrotor_sim/collision_radius", 0.25)
         self.mode = rospy.get_param("~mode", rospy.get_param("/planner/mode", ""))
+        # Of the scored frames, the share in which the HPE must find the person (and so give a valid field).
+        self.min_detected_rate = rospy.get_param("~min_detected_rate", MOST)
         self.recorder = RosRunRecorder()
 
     def wait_for_sim_time(self):
@@ -48,10 +50,10 @@ class WorldClosedLoopTest(unittest.TestCase):
         rospy.loginfo("world_check:\n%s", summary_markdown(summary))
         pose, flight, fields = summary["pose"], summary["flight"], summary["perception_fields"]
         self.assertGreater(fields["count"], 0.5 * pose["camera_frames"], "too few perception fields")
-        self.assertGreater(fields["valid_rate"], MOST, "the perception fields are mostly invalid")
+        self.assertGreater(fields["valid_rate"], self.min_detected_rate, "the perception fields are mostly invalid")
         self.assertGreater(pose["person_in_view_rate"], MOST, "the person left the camera's view")
         self.assertGreater(pose["scored_rate"], MOST, "the metrics node scored too few frames")
-        self.assertGreater(pose["person_detected_rate"], MOST, "the HPE missed the person too often")
+        self.assertGreater(pose["person_detected_rate"], self.min_detected_rate, "the HPE missed the person too often")
         self.assertEqual(flight["collisions"], 0, f"min clearance {flight['min_clearance_m']:.2f} m")
         self.assertGreater(summary["replanning"]["plans"], 0, "the planner never replanned")
 
