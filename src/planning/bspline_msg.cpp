@@ -26,8 +26,11 @@ bool allWithinBounds(const std::vector<double>& values) {
 bool scalarSpline(const std::vector<double>& points, int degree, double dt, const char* name,
                   std::optional<UniformBspline>* spline, std::string* reason) {
   if (points.empty()) return true;
-  if (static_cast<int>(points.size()) <= degree || !(dt >= kMinKnotSpan) || !std::isfinite(dt) || !allWithinBounds(points)) {
-    *reason = std::string(name) + ": need more than `order` control points within 1e6 rad and yaw_dt >= 1e-6 s";
+  const int num_points = static_cast<int>(points.size());
+  if (num_points <= degree || !(dt >= kMinKnotSpan) || !UniformBspline::isValidKnotSpan(dt, num_points - degree) ||
+      !allWithinBounds(points)) {
+    *reason = std::string(name) + ": need more than `order` control points within 1e6 rad and a yaw_dt >= 1e-6 s "
+              "with a finite duration";
     return false;
   }
   Eigen::MatrixXd control = Eigen::Map<const Eigen::RowVectorXd>(points.data(), static_cast<Eigen::Index>(points.size()));

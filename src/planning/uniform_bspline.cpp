@@ -9,17 +9,18 @@
 
 namespace active_hpe::planning {
 
-namespace {
-
 // A span must be a normal positive number and the duration finite: a denormal span overflows the
 // derivative weights (1 / span^order), an infinite duration leaves evaluation's span index unbounded.
+bool UniformBspline::isValidKnotSpan(double knot_span, int num_spans) {
+  return knot_span > 0.0 && std::isnormal(knot_span) && std::isfinite(num_spans * knot_span);
+}
+
+namespace {
+
 void requireValidKnotSpan(double knot_span, int num_spans, const char* caller) {
-  if (!(knot_span > 0.0) || !std::isnormal(knot_span))
-    throw std::invalid_argument(std::string(caller) + ": knot span must be a finite, normal number > 0, got " +
-                                std::to_string(knot_span));
-  if (!std::isfinite(num_spans * knot_span))
-    throw std::invalid_argument(std::string(caller) + ": duration " + std::to_string(num_spans) + " x " +
-                                std::to_string(knot_span) + " s overflows");
+  if (!UniformBspline::isValidKnotSpan(knot_span, num_spans))
+    throw std::invalid_argument(std::string(caller) + ": knot span must be a finite, normal number > 0 and the duration " +
+                                std::to_string(num_spans) + " x " + std::to_string(knot_span) + " s finite");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "active_hpe/planning/bspline_msg.h"
 
 using active_hpe::planning::Trajectory;
@@ -91,6 +93,11 @@ TEST(BsplineMsg, RejectsSplinesThatOverflow) {
   msg.yaw_pts[0] = -1e307;
   EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
   EXPECT_NE(reason.find("yaw_pts"), std::string::npos);
+
+  msg = good;  // a yaw knot span whose duration overflows: the spline constructor had thrown
+  msg.yaw_dt = std::numeric_limits<double>::max() / 2.0;
+  EXPECT_FALSE(trajectoryFromMsg(msg, &reason));
+  EXPECT_NE(reason.find("finite duration"), std::string::npos);
 
   msg = good;
   msg.pos_pts[1].x = 1e300;

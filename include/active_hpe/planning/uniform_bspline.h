@@ -18,6 +18,10 @@ class UniformBspline {
   // duration finite. Throws std::invalid_argument otherwise.
   UniformBspline(Eigen::MatrixXd control_points, int degree, double knot_span);
 
+  // Whether the constructor accepts knot_span for a spline of num_spans spans (control points
+  // minus degree): for callers that validate untrusted input without catching exceptions.
+  static bool isValidKnotSpan(double knot_span, int num_spans);
+
   // The position at t; t outside [0, duration()] (also +-infinity) is clamped; a NaN t throws
   // std::invalid_argument (as do the two below).
   Eigen::VectorXd evaluate(double t) const;
