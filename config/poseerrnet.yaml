@@ -16,6 +16,7 @@ training:
   keypoint_noise_low_confidence: 0.0   # + this x (1 - confidence); measured BlazePose jitter: 0.029 (training.py)
   keypoint_noise_tail: 0.0   # log-normal spread of each keypoint's noise; measured: 0.9
   confidence_noise: 0.05
+  confidence_logit_noise: 0.0   # std on logit(confidence); measured BlazePose jitter: 0.37 (training.py)
   mirror: true               # also train on mirror images (left <-> right, azimuths reversed)
   seed: 0
   split_fractions: [0.8, 0.1, 0.1]

@@ -1,4 +1,4 @@
-"""The training augmentation: keypoint noise shaped like BlazePose's own jitter."""
+"""The training augmentation: keypoint and confidence noise shaped like BlazePose's own jitter."""
 
 import numpy as np
 import pytest
@@ -44,7 +44,22 @@ def test_low_confidence_keypoints_move_more_and_the_tail_is_heavy():
     assert ratio == pytest.approx(3.83, rel=0.05)
 
 
+def test_confidence_logit_noise_moves_every_confidence_level_alike_in_logit_space():
+    confidence = np.linspace(0.05, 0.995, 18)
+    confidence[3] = 0.0
+    x = features(confidence)
+    config = TrainConfig(keypoint_noise=0.0, confidence_noise=0.0, confidence_logit_noise=0.37)
+    moved = _augment(x, config, torch.Generator().manual_seed(0))[:, CONFIDENCES].numpy()
+    assert np.all(moved[:, 3] == 0.0)     # a missing keypoint stays missing
+    detected = np.arange(18) != 3
+    assert np.all((moved[:, detected] > 0.0) & (moved[:, detected] <= 1.0))
+    logit = lambda c: np.log(c / (1 - c))
+    change = np.abs(logit(moved[:, detected]) - logit(confidence[detected]))
+    # |N(0, sigma)|: median 0.674 sigma, as measured on BlazePose (0.25) for every confidence level.
+    assert np.median(change, axis=0) == pytest.approx(np.full(17, 0.674 * 0.37), rel=0.05)
+
+
 def test_negative_noise_settings_are_refused():
-    for name in ("keypoint_noise_low_confidence", "keypoint_noise_tail"):
+    for name in ("keypoint_noise_low_confidence", "keypoint_noise_tail", "confidence_logit_noise"):
         with pytest.raises(ValueError, match=name):
             TrainConfig(**{name: -0.1}).validate()

@@ -31,6 +31,11 @@ class TrainConfig:
     # (1 - its confidence), times exp(keypoint_noise_tail * N(0, 1)) drawn per keypoint (heavy tail).
     keypoint_noise_low_confidence: float = 0.0
     keypoint_noise_tail: float = 0.0
+    # BlazePose's confidences (visibilities) jitter in logit space, by the same amount at every level
+    # (robustness frames rerun on the image moved by 0-5 px / turned by 0-5 deg: |change of the logit|
+    # median 0.25, p90 0.80-0.89, alike at confidence < 0.5, 0.5-0.9, 0.9-0.99 and > 0.99): Gaussian
+    # noise of this std on logit(confidence), after the multiplicative confidence_noise.
+    confidence_logit_noise: float = 0.0
     # Also train on every sample's mirror image (left <-> right, azimuths reversed): HPE error is
     # statistically mirror-symmetric, and it doubles what a small dataset shows.
     mirror: bool = True
@@ -46,7 +51,7 @@ class TrainConfig:
         if not self.learning_rate > 0:
             raise ValueError(f"TrainConfig.learning_rate must be > 0, got {self.learning_rate}")
         for name in ("weight_decay", "huber_delta", "keypoint_noise", "confidence_noise",
-                     "keypoint_noise_low_confidence", "keypoint_noise_tail"):
+                     "keypoint_noise_low_confidence", "keypoint_noise_tail", "confidence_logit_noise"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"TrainConfig.{name} must be >= 0, got {getattr(self, name)}")
         if not isinstance(self.mirror, bool):
@@ -110,7 +115,12 @@ def _augment(x, config, generator):
         std = std * torch.exp(config.keypoint_noise_tail * torch.randn(std.shape, generator=generator))
     x[:, COORDINATES] += std.repeat_interleave(2, dim=1) * noise
     jitter = 1.0 + config.confidence_noise * torch.randn(x.shape[0], detected.shape[1], generator=generator)
-    x[:, CONFIDENCES] = torch.where(detected, (x[:, CONFIDENCES] * jitter).clamp(1e-3, 1.0), x[:, CONFIDENCES])
+    confidence = (x[:, CONFIDENCES] * jitter).clamp(1e-3, 1.0)
+    if config.confidence_logit_noise > 0:
+        logit = torch.logit(confidence, eps=1e-6)
+        noise = config.confidence_logit_noise * torch.randn(logit.shape, generator=generator)
+        confidence = torch.sigmoid(logit + noise).clamp(1e-3, 1.0)
+    x[:, CONFIDENCES] = torch.where(detected, confidence, x[:, CONFIDENCES])
     return x
 
 
