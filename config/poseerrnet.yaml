@@ -12,11 +12,13 @@ training:
   learning_rate: 0.001
   weight_decay: 0.00001
   huber_delta: 0.0           # 0: mean squared error; > 0: Huber loss (misses pull less)
-  keypoint_noise: 0.01       # spine lengths
-  keypoint_noise_low_confidence: 0.0   # + this x (1 - confidence); measured BlazePose jitter: 0.029 (training.py)
-  keypoint_noise_tail: 0.0   # log-normal spread of each keypoint's noise; measured: 0.9
-  confidence_noise: 0.05
-  confidence_logit_noise: 0.0   # std on logit(confidence); measured BlazePose jitter: 0.37 (training.py)
+  # About twice BlazePose's measured jitter (training.py): chosen on validation frames (render seed
+  # 202) for the fewest changed bins of the robustness table at the same held-out quality.
+  keypoint_noise: 0.04       # spine lengths; measured 0.013
+  keypoint_noise_low_confidence: 0.06   # + this x (1 - confidence); measured 0.029
+  keypoint_noise_tail: 0.9   # log-normal spread of each keypoint's noise; measured 0.9
+  confidence_noise: 0.05     # relative
+  confidence_logit_noise: 0.74   # std on logit(confidence); measured 0.37
   mirror: true               # also train on mirror images (left <-> right, azimuths reversed)
   seed: 0
   split_fractions: [0.8, 0.1, 0.1]

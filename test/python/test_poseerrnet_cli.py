@@ -6,7 +6,7 @@ import pytest
 from active_hpe.hemisphere import HemisphereGrid
 from active_hpe.poseerrnet import PoseErrNetRuntime
 from active_hpe.poseerrnet import evaluate_cli, train_cli
-from active_hpe.poseerrnet.model_card import NOT_YET_RUN, replace_robustness_section
+from active_hpe.poseerrnet.model_card import NOT_YET_RUN, augmentation_summary, replace_robustness_section
 from active_hpe.poseerrnet.synthetic import write_dataset
 
 GRID = HemisphereGrid(num_azimuth=8, elevations_deg=(0.0, 30.0))
@@ -32,6 +32,7 @@ def test_training_command_writes_model_figures_report_and_card(trained):
     assert report["training"]["epochs_run"] == 3
     card = (trained / "card.md").read_text()
     assert "| Pearson r, all cells |" in card and "--max-epochs 3" in card and NOT_YET_RUN in card
+    assert f"augmentation: {augmentation_summary(report['training'])};" in card
     runtime = PoseErrNetRuntime(trained / "model.onnx")
     assert runtime.grid == GRID and json.loads(runtime.metadata["active_hpe.split"])["seed"] == 0
 
@@ -43,6 +44,13 @@ def test_evaluation_command_reproduces_the_held_out_table(trained, capsys):
     report = json.loads((trained / "model_run" / "report.json").read_text())
     assert f"| held-out samples (pose x input view) | {report['samples']['test']} |" in table
     assert f"| MSE of the map | {report['quality']['mse']:.5f} |" in table
+
+
+def test_the_card_names_every_training_noise_that_is_on():
+    training = {"keypoint_noise": 0.013, "keypoint_noise_low_confidence": 0.03, "keypoint_noise_tail": 0.9,
+                "confidence_noise": 0.05, "confidence_logit_noise": 0.37, "mirror": False}
+    assert augmentation_summary(training) == ("keypoint jitter 0.013 spine lengths + 0.03 x (1 - confidence), log-normal "
+                                       "spread 0.9; confidence jitter 0.05 (relative) and 0.37 on its logit")
 
 
 def test_robustness_section_is_replaced_in_place(trained):

@@ -18,6 +18,19 @@ def _baseline_note(quality):
             "against the mean map's before relying on the field.\n")
 
 
+def augmentation_summary(training):
+    """The training noise settings in words (settings a report predates count as off)."""
+    keypoint = f"keypoint jitter {training['keypoint_noise']} spine lengths"
+    if training.get("keypoint_noise_low_confidence", 0.0) > 0:
+        keypoint += f" + {training['keypoint_noise_low_confidence']} x (1 - confidence)"
+    if training.get("keypoint_noise_tail", 0.0) > 0:
+        keypoint += f", log-normal spread {training['keypoint_noise_tail']}"
+    confidence = f"confidence jitter {training['confidence_noise']} (relative)"
+    if training.get("confidence_logit_noise", 0.0) > 0:
+        confidence += f" and {training['confidence_logit_noise']} on its logit"
+    return f"{keypoint}; {confidence}" + ("; mirror images" if training.get("mirror") else "")
+
+
 def write_model_card(path, report, quality_markdown):
     model, training, meta = report["model"], report["training"], report["dataset_metadata"]
     sources = ", ".join(f"{name} {count}" for name, count in sorted(report["pose_sources"].items()))
@@ -55,7 +68,7 @@ elevation) to the predicted per-view HPE error at every cell of the hemisphere g
 - Auto-encoder, 4 encoder layers {model['encoder_widths']} + 4 decoder layers {model['decoder_widths']} + output,
   ELU, dropout {model['dropout']}, sigmoid output: {model['parameters']} parameters, {model['onnx_bytes'] / 1024:.0f} KiB ONNX.
 - Adam (lr {training['learning_rate']}, weight decay {training['weight_decay']}), batch {training['batch_size']},
-  MSE, keypoint jitter {training['keypoint_noise']} spine lengths, confidence jitter {training['confidence_noise']};
+  MSE; augmentation: {augmentation_summary(training)};
   early stopping (patience {training['patience']}): best epoch {training['best_epoch']} of {training['epochs_run']},
   validation MSE {training['best_val_mse']:.6f}; {training['seconds']:.0f} s on {training['num_threads']} CPU thread(s).
 - Command: `{report['command']}`
