@@ -148,7 +148,13 @@ RetimingResult fitProfile(const UniformBspline& spline, const SampledPath& path,
 RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfig& config, std::optional<double> stop_at) {
   config.validate();
   if (spline.dimension() != 3) return RetimingResult{};
-  SampledPath path = samplePath(spline, config.sample_spacing);
+  return retimeAlongPath(spline, samplePath(spline, config.sample_spacing), config, stop_at);
+}
+
+RetimingResult retimeAlongPath(const UniformBspline& spline, SampledPath path, const RetimingConfig& config,
+                               std::optional<double> stop_at) {
+  config.validate();
+  if (spline.dimension() != 3 || path.size() == 0) return RetimingResult{};
   // Where the fit's convex-hull bound still exceeds a limit, the profile is made slower and fitted
   // again rather than slowing the fit uniformly: that would also scale the start velocity, the
   // vehicle's own, and the tracking controller would meet a velocity step at every replan.

@@ -89,24 +89,29 @@ PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid&
     result.status = PlanStatus::kLeftTheMap;
     return result;
   }
-  const UniformBspline* path = &*optimized.trajectory;  // the curve to re-time
+  // The curve to re-time and its samples, which the observed-space check walks too.
+  const UniformBspline* path = &*optimized.trajectory;
+  const double spacing = config_.retiming.sample_spacing;
+  SampledPath path_samples = samplePath(*path, spacing);
   if (config_.observed_space.enabled) {
-    std::optional<double> unobserved = firstUnobserved(*path, grid);
+    std::optional<double> unobserved = firstUnobservedArcLength(path_samples, grid, config_.observed_space);
     // The optimizer knows nothing of unobserved space: where it cut into it sooner than the front
     // end's route (which kept to observed space near the start), that route is flown if it is clear.
     if (unobserved) {
-      const std::optional<double> route_unobserved = firstUnobserved(initial, grid);
+      SampledPath route = samplePath(initial, spacing);
+      const std::optional<double> route_unobserved = firstUnobservedArcLength(route, grid, config_.observed_space);
       const bool route_goes_farther =
           !route_unobserved || *route_unobserved > *unobserved + config_.observed_space.stop_margin;
       if (route_goes_farther &&
           minimumClearance(initial, distance, config_.optimizer.check_spacing) >= config_.optimizer.min_clearance) {
         path = &initial;
+        path_samples = std::move(route);
         unobserved = route_unobserved;
       }
     }
     if (unobserved) result.observed_stop = std::max(0.0, *unobserved - config_.observed_space.stop_margin);
   }
-  RetimingResult retimed = retimeAlongPath(*path, config_.retiming, result.observed_stop);
+  RetimingResult retimed = retimeAlongPath(*path, std::move(path_samples), config_.retiming, result.observed_stop);
   if (!retimed.ok()) {
     result.status = retimed.status == RetimingStatus::kCannotStop ? PlanStatus::kCannotStop
                                                                   : PlanStatus::kOptimizationFailed;
@@ -132,11 +137,6 @@ PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid&
 bool TrajectoryPlanner::staysInWindow(const UniformBspline& path, const mapping::OccupancyGrid& grid) const {
   return forEachSampleAlong(path, config_.optimizer.check_spacing,
                             [&](double, const Eigen::Vector3d& p) { return grid.inWindow(p); });
-}
-
-std::optional<double> TrajectoryPlanner::firstUnobserved(const UniformBspline& path,
-                                                         const mapping::OccupancyGrid& grid) const {
-  return firstUnobservedArcLength(samplePath(path, config_.retiming.sample_spacing), grid, config_.observed_space);
 }
 
 PlanResult TrajectoryPlanner::plan(const mapping::OccupancyGrid& grid, const DistanceField& distance,

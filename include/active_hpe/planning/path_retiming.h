@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "active_hpe/planning/sampled_path.h"
 #include "active_hpe/planning/uniform_bspline.h"
 
 namespace active_hpe::planning {
@@ -53,6 +54,10 @@ struct RetimingResult {
 };
 
 RetimingResult retimeAlongPath(const UniformBspline& spline, const RetimingConfig& config,
+                               std::optional<double> stop_at = std::nullopt);
+// The same for a caller that has sampled the spline already: path = samplePath(spline,
+// config.sample_spacing) (the planner's observed-space check walks the same samples).
+RetimingResult retimeAlongPath(const UniformBspline& spline, SampledPath path, const RetimingConfig& config,
                                std::optional<double> stop_at = std::nullopt);
 
 }  // namespace active_hpe::planning

@@ -82,8 +82,6 @@ class TrajectoryPlanner {
  private:
   static TrajectoryPlannerConfig withSharedLimits(TrajectoryPlannerConfig config);
   bool staysInWindow(const UniformBspline& path, const mapping::OccupancyGrid& grid) const;
-  // The arc length at which a path first meets unobserved space (observed_space.h).
-  std::optional<double> firstUnobserved(const UniformBspline& path, const mapping::OccupancyGrid& grid) const;
 
   TrajectoryPlannerConfig config_;
   KinodynamicAstar astar_;
