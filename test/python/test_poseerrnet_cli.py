@@ -36,6 +36,7 @@ def test_training_command_writes_model_figures_report_and_card(trained):
     assert unseen["noise_floor"]["renders"] == 3 and unseen["quality"]["num_poses"] == 6
     card = (trained / "card.md").read_text()
     assert "| Pearson r, all cells |" in card and "--max-epochs 3" in card and NOT_YET_RUN in card
+    assert "| 10 nearest of 16 training poses by the true 3-D skeleton |" in card
     assert "a pose seed training never used" in card and "| share that does not repeat (noise) |" in card
     assert f"augmentation: {augmentation_summary(report['training'])};" in card
     runtime = PoseErrNetRuntime(trained / "model.onnx")
@@ -49,6 +50,10 @@ def test_evaluation_command_reproduces_the_held_out_table(trained, capsys):
     report = json.loads((trained / "model_run" / "report.json").read_text())
     assert f"| held-out samples (pose x render x input view) | {report['samples']['test']} |" in table
     assert f"| MSE of the map | {report['quality']['mse']:.5f} |" in table
+    # The training dataset is in the model's metadata: the predictors that know the true pose are compared.
+    for name, quality in report["held_out"]["pose_baselines"].items():
+        assert f"| {name} | {quality['mse']:.5f} | {quality['predicted_best_error']:.4f} |" in table
+    assert len(report["held_out"]["pose_baselines"]) == 2
 
 
 def test_the_card_names_every_training_noise_that_is_on():

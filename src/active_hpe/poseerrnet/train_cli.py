@@ -80,13 +80,13 @@ def main(argv=None):
 
     # The held-out quality is measured on what ships: the ONNX model through the runtime.
     runtime = PoseErrNetRuntime(output)
-    held_out_figures = dataset_figures(runtime, dataset, held_out)
+    held_out_figures = dataset_figures(runtime, dataset, held_out, reference=dataset)
     quality = held_out_figures["quality"]
     evaluations = {}
     if args.eval_dataset:
         unseen = load_dataset(args.eval_dataset)
         evaluations["unseen_dataset"] = {"dataset": display_path(args.eval_dataset), "metadata": unseen.metadata,
-                                         **figures_json(dataset_figures(runtime, unseen, "all"))}
+                                         **figures_json(dataset_figures(runtime, unseen, "all", reference=dataset))}
     if args.scenario:
         text, checks = scenario_check(runtime, args.scenario)
         evaluations["scenario"] = {"scenario": display_path(args.scenario), "markdown": text, "checks": checks}
