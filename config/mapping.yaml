@@ -26,7 +26,10 @@ skip_pixel: 2
 min_range: 0.2                  # m
 max_range: 8.0                  # m: farther returns only clear free space up to here (a D435 is usable to
                                 #   about 8 m; the camera stops at 10 m)
-clear_no_return: false          # true: pixels without a return clear free space up to max_range
+clear_no_return: false          # true: pixels without a return (depth 0 or +Inf) clear free space up to
+                                #   max_range (config/online_map.yaml turns it on)
+min_return_fraction: 0.1        # a frame with fewer returns than this share of its pixels clears nothing by
+                                #   its no-return pixels (a blind sensor, not an empty world)
 
 # EsdfConfig
 unknown_as_occupied: false

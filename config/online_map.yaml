@@ -15,6 +15,11 @@ planner:
   # The map holds only the trunks' visible surfaces, at cell accuracy: 5 cm more clearance.
   optimizer:
     min_clearance: 0.45
+# Pixels without a return clear free space up to max_range, as EGO-Planner's map treats a zero depth:
+# in the open, nothing else ever observes the space at and above the camera's height, where the
+# hemisphere's viewpoints are (a frame with too few returns, a blind sensor, clears nothing).
+mapping:
+  clear_no_return: true
 # The depth stream of a D435's depth imager (87 x 58 deg at 424 x 240), wider than the colour camera,
 # so that what the drone flies into sideways is seen.
 camera_sim_node:

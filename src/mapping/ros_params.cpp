@@ -51,6 +51,7 @@ MappingNodeConfig readMappingParameters(ParamReader& params) {
   read(params, "min_range", &p.min_range);
   read(params, "max_range", &p.max_range);
   read(params, "clear_no_return", &p.clear_no_return);
+  read(params, "min_return_fraction", &p.min_return_fraction);
 
   read(params, "unknown_as_occupied", &c.esdf.unknown_as_occupied);
   read(params, "max_distance", &c.esdf.max_distance);

@@ -100,38 +100,74 @@ TEST(DepthProjector, AFrontoParallelWallProjectsOntoItsPlane) {
   }
 }
 
-TEST(DepthProjector, InvalidPixelsAreNoReturn) {
+namespace {
+
+// A camera one pixel high, with the principal point in the middle of its row.
+PinholeCamera rowCamera(int width) {
   PinholeCamera camera;
-  camera.width = 4;
+  camera.width = width;
   camera.height = 1;
-  camera.cx = 1.5;
+  camera.cx = 0.5 * (width - 1);
   camera.cy = 0.0;
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  cv::Mat depth(1, 4, CV_32FC1);
-  depth.at<float>(0, 0) = 0.0f;
-  depth.at<float>(0, 1) = nan;
-  depth.at<float>(0, 2) = inf;
-  depth.at<float>(0, 3) = -1.0f;
+  return camera;
+}
+
+// One row: a return at 3 m, then 0, NaN, +Inf and a negative depth.
+cv::Mat mixedRow() {
+  cv::Mat depth(1, 5, CV_32FC1);
+  depth.at<float>(0, 0) = 3.0f;
+  depth.at<float>(0, 1) = 0.0f;
+  depth.at<float>(0, 2) = std::numeric_limits<float>::quiet_NaN();
+  depth.at<float>(0, 3) = std::numeric_limits<float>::infinity();
+  depth.at<float>(0, 4) = -1.0f;
+  return depth;
+}
+
+}  // namespace
+
+TEST(DepthProjector, ZeroAndInfinityAreNoReturnNanAndNegativeAreInvalid) {
+  const PinholeCamera camera = rowCamera(5);
+  const cv::Mat depth = mixedRow();
   DepthProjectorConfig config;
   config.skip_pixel = 1;
   ProjectedDepth out;
   DepthProjector(config).project(depth, camera, Eigen::Isometry3d::Identity(), &out);
-  EXPECT_TRUE(out.hits.empty());
+  EXPECT_EQ(out.hits.size(), 1u);
   EXPECT_TRUE(out.free_ray_ends.empty());
 
   config.clear_no_return = true;
   DepthProjector(config).project(depth, camera, Eigen::Isometry3d::Identity(), &out);
-  EXPECT_TRUE(out.hits.empty());
-  ASSERT_EQ(out.free_ray_ends.size(), 4u);
+  EXPECT_EQ(out.hits.size(), 1u);
+  // The 0 and the +Inf pixel clear (the return is 1 of 3 valid pixels, above min_return_fraction);
+  // the NaN and the negative one do not.
+  ASSERT_EQ(out.free_ray_ends.size(), 2u);
   for (const Vector3d& p : out.free_ray_ends) EXPECT_NEAR(p.norm(), config.max_range, 1e-9);
+  EXPECT_LT(out.free_ray_ends[0].x(), 0.0) << "pixel 1, left of the centre";
+  EXPECT_GT(out.free_ray_ends[1].x(), 0.0) << "pixel 3, right of it";
+}
+
+TEST(DepthProjector, AFrameWithTooFewReturnsClearsNothing) {
+  const PinholeCamera camera = rowCamera(10);
+  cv::Mat depth(1, 10, CV_16UC1, cv::Scalar(0));  // a blind sensor: every pixel 0
+  DepthProjectorConfig config;
+  config.skip_pixel = 1;
+  config.clear_no_return = true;
+  ProjectedDepth out;
+  DepthProjector(config).project(depth, camera, Eigen::Isometry3d::Identity(), &out);
+  EXPECT_TRUE(out.free_ray_ends.empty());
+  depth.at<std::uint16_t>(0, 0) = 3000;  // one return in ten: exactly the threshold
+  DepthProjector(config).project(depth, camera, Eigen::Isometry3d::Identity(), &out);
+  EXPECT_EQ(out.hits.size(), 1u);
+  EXPECT_EQ(out.free_ray_ends.size(), 9u);
+  config.min_return_fraction = 0.2;
+  DepthProjector(config).project(depth, camera, Eigen::Isometry3d::Identity(), &out);
+  EXPECT_TRUE(out.free_ray_ends.empty());
+  config.min_return_fraction = 1.5;
+  EXPECT_THROW(DepthProjector{config}, std::invalid_argument);
 }
 
 TEST(DepthProjector, RangeLimits) {
-  PinholeCamera camera;
-  camera.width = 3;
-  camera.height = 1;
-  camera.cx = 1.0;
-  camera.cy = 0.0;
+  const PinholeCamera camera = rowCamera(3);
   cv::Mat depth(1, 3, CV_32FC1);
   depth.at<float>(0, 0) = 0.1f;  // closer than min_range: dropped
   depth.at<float>(0, 1) = 3.0f;  // a hit (central pixel: range = depth)

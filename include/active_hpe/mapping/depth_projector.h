@@ -2,8 +2,9 @@
 // Depth image -> 3-D points in the world, ready for OccupancyGrid::integrate().
 //
 // Depth is along the optical z axis (sensor_msgs convention): 16UC1 in millimetres or 32FC1 in
-// metres. Ranges are Euclidean distances from the camera centre. A pixel whose depth is 0, NaN, Inf
-// or negative is "no return"; a return beyond max_range is cut at max_range and only clears space.
+// metres. Ranges are Euclidean distances from the camera centre. A pixel of depth 0 (a D435's "no
+// data") or +Inf (REP 117's "nothing in range") is "no return"; NaN and negative depths are invalid and
+// never used. A return beyond max_range is cut at max_range and only clears space.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -19,9 +20,14 @@ struct DepthProjectorConfig {
   int skip_pixel = 2;          // use every n-th pixel in u and v
   double min_range = 0.2;      // m: closer returns are dropped (propellers, noise)
   double max_range = 5.0;      // m
-  // Rays that return nothing clear free space up to max_range (fine in simulation; a real sensor
-  // also returns nothing on black or shiny surfaces, so it is off by default).
+  // Rays that return nothing clear free space up to max_range, as EGO-Planner's and Fast-Planner's
+  // maps treat a zero depth: in the open, the sky returns nothing and space at the camera's height is
+  // otherwise never observed. A real sensor also returns nothing on black or shiny surfaces, so it is
+  // off by default.
   bool clear_no_return = false;
+  // A frame in which fewer than this share of the used pixels have a return clears nothing by its
+  // no-return pixels: a blind or failing sensor (all zeros), not an empty world.
+  double min_return_fraction = 0.1;
 
   void validate() const;  // throws std::invalid_argument naming the bad field
 };
