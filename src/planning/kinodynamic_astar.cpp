@@ -87,6 +87,7 @@ KinodynamicAstar::KinodynamicAstar(const KinodynamicAstarConfig& config) : confi
 bool KinodynamicAstar::isFree(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& p,
                               const Eigen::Vector3d& direction) const {
   if (!grid.inWindow(p) || grid.isInflatedOccupied(p)) return false;
+  if (keep_out_ && keep_out_->horizontalDistance(p) < keep_out_distance_) return false;
   if (config_.observed_space.enabled && (p - start_).norm() <= config_.observed_radius)
     return isObserved(grid, p, direction, start_, config_.observed_space, /*coarse=*/true);
   return config_.unknown_is_free || !grid.isUnknown(p);
@@ -176,11 +177,14 @@ void KinodynamicAstar::insertNode(std::int64_t key, int node) {
 
 AstarResult KinodynamicAstar::search(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& start_position,
                                      const Eigen::Vector3d& start_velocity, const Eigen::Vector3d& goal_position,
-                                     const Eigen::Vector3d& goal_velocity) {
+                                     const Eigen::Vector3d& goal_velocity, const SubjectKeepOut* keep_out) {
   if (!start_position.allFinite() || !start_velocity.allFinite() || !goal_position.allFinite() ||
       !goal_velocity.allFinite())
     return buildResult(AstarStatus::kInvalidInput, -1, nullptr);
   start_ = start_position;
+  keep_out_ = keep_out;
+  // A start the subject has walked up to may only move away: nothing closer than it is now.
+  if (keep_out) keep_out_distance_ = std::min(keep_out->radius(), keep_out->horizontalDistance(start_position)) - 1e-6;
   if (!isFree(grid, start_position, unitOrZero(start_velocity)))
     return buildResult(AstarStatus::kStartInCollision, -1, nullptr);
   if (!isFree(grid, goal_position, unitOrZero(goal_velocity)))

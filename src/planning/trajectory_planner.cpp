@@ -51,7 +51,7 @@ TrajectoryPlanner::TrajectoryPlanner(const TrajectoryPlannerConfig& config)
 
 AstarResult TrajectoryPlanner::searchFrontEnd(const mapping::OccupancyGrid& grid, const PlanningProblem& problem) {
   return astar_.search(grid, problem.start_position, problem.start_velocity, problem.goal_position,
-                       problem.goal_velocity);
+                       problem.goal_velocity, problem.subject);
 }
 
 PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid& grid, const DistanceField& distance,
@@ -141,9 +141,8 @@ bool TrajectoryPlanner::staysInWindow(const UniformBspline& path, const mapping:
 }
 
 PlanResult TrajectoryPlanner::plan(const mapping::OccupancyGrid& grid, const DistanceField& distance,
-                                   const PlanningProblem& problem, const FieldCost* field,
-                                   const FieldCost* subject) {
-  return optimizeFrontEndPath(grid, distance, searchFrontEnd(grid, problem), field, subject);
+                                   const PlanningProblem& problem, const FieldCost* field) {
+  return optimizeFrontEndPath(grid, distance, searchFrontEnd(grid, problem), field, problem.subject);
 }
 
 }  // namespace active_hpe::planning

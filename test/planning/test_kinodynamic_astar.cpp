@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -115,6 +116,37 @@ TEST(KinodynamicAstar, FreeSpaceReachesTheGoalAtRestWithinLimits) {
   double unused;
   EXPECT_GE(result.cost, astar.heuristic(start, Eigen::Vector3d::Zero(), goal, Eigen::Vector3d::Zero(), &unused) - 1e-9);
   expectPathFreeAndFeasible(grid, result, config);
+}
+
+// Nearest horizontal approach of a front-end path to the keep-out's axis.
+double closestTo(const AstarResult& result, const SubjectKeepOut& keep_out) {
+  double closest = 1e9;
+  for (int k = 0; k < result.positions.cols(); ++k)
+    closest = std::min(closest, keep_out.horizontalDistance(result.positions.col(k)));
+  return closest;
+}
+
+TEST(KinodynamicAstar, GoesAroundTheSubjectsKeepOutAndLeavesItFromInside) {
+  OccupancyGrid grid = makeGrid();
+  KinodynamicAstarConfig config;
+  KinodynamicAstar astar(config);
+  const SubjectKeepOut keep_out({5, 0, 0}, {5, 0, 0}, 2.0);  // a person standing at (5, 0)
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  // From in front of them to behind them: the straight line runs through the person.
+  const AstarResult through = astar.search(grid, {2.5, 0.2, 1.5}, zero, {8.5, 0.2, 1.5}, zero);
+  ASSERT_EQ(through.status, AstarStatus::kReachedGoal);
+  EXPECT_LT(closestTo(through, keep_out), 0.5);
+  const AstarResult around = astar.search(grid, {2.5, 0.2, 1.5}, zero, {8.5, 0.2, 1.5}, zero, &keep_out);
+  ASSERT_EQ(around.status, AstarStatus::kReachedGoal) << toString(around.status);
+  EXPECT_GE(closestTo(around, keep_out), 2.0 - 1e-6);
+  expectPathFreeAndFeasible(grid, around, config);
+  // A start the person has walked up to (1 m away) may back off, but never come closer.
+  const AstarResult away = astar.search(grid, {4.0, 0.0, 1.5}, zero, {1.0, 0.0, 1.5}, zero, &keep_out);
+  ASSERT_EQ(away.status, AstarStatus::kReachedGoal) << toString(away.status);
+  EXPECT_GE(closestTo(away, keep_out), 1.0 - 1e-6);
+  // A goal inside the keep-out is refused like a goal in collision.
+  EXPECT_EQ(astar.search(grid, {1.0, 0.0, 1.5}, zero, {4.0, 0.0, 1.5}, zero, &keep_out).status,
+            AstarStatus::kGoalInCollision);
 }
 
 TEST(KinodynamicAstar, FindsThePathThroughANarrowGap) {

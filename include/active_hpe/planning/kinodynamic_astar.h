@@ -18,6 +18,7 @@
 #include "active_hpe/mapping/occupancy_grid.h"
 #include "active_hpe/planning/double_integrator_obvp.h"
 #include "active_hpe/planning/observed_space.h"
+#include "active_hpe/planning/subject_keep_out.h"
 
 namespace active_hpe::planning {
 
@@ -77,9 +78,12 @@ class KinodynamicAstar {
   explicit KinodynamicAstar(const KinodynamicAstarConfig& config = {});
   const KinodynamicAstarConfig& config() const { return config_; }
 
+  // keep_out (optional, the subject being filmed): the search enters no point closer to the subject's
+  // path than its radius, or than the start already is, so that the optimizer starts from a route
+  // around the person instead of one through them, which its soft keep-out term could not undo.
   AstarResult search(const mapping::OccupancyGrid& grid, const Eigen::Vector3d& start_position,
                      const Eigen::Vector3d& start_velocity, const Eigen::Vector3d& goal_position,
-                     const Eigen::Vector3d& goal_velocity);
+                     const Eigen::Vector3d& goal_velocity, const SubjectKeepOut* keep_out = nullptr);
 
   // The heuristic from (p, v) to the goal state: admissible for this search's cost.
   double heuristic(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& goal_position,
@@ -117,6 +121,8 @@ class KinodynamicAstar {
 
   KinodynamicAstarConfig config_;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();  // of the current search
+  const SubjectKeepOut* keep_out_ = nullptr;          // of the current search
+  double keep_out_distance_ = 0.0;                    // m: points closer to the subject's path are not free
   std::vector<Eigen::Vector3d> inputs_;
   std::vector<Node> nodes_;
   int node_count_ = 0;

@@ -20,6 +20,7 @@ class SubjectKeepOut : public FieldCost {
   // swept axis; its gradient points towards the axis (the optimizer descends away from it).
   double valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const override;
   double horizontalDistance(const Eigen::Vector3d& p, Eigen::Vector2d* away = nullptr) const;
+  double radius() const { return radius_; }
 
  private:
   Eigen::Vector2d from_, to_;

@@ -18,6 +18,7 @@
 #include "active_hpe/planning/kinodynamic_astar.h"
 #include "active_hpe/planning/observed_space.h"
 #include "active_hpe/planning/path_retiming.h"
+#include "active_hpe/planning/subject_keep_out.h"
 #include "active_hpe/planning/uniform_bspline.h"
 
 namespace active_hpe::planning {
@@ -38,6 +39,7 @@ struct TrajectoryPlannerConfig {
 struct PlanningProblem {
   Eigen::Vector3d start_position, start_velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_position, goal_velocity = Eigen::Vector3d::Zero();
+  const SubjectKeepOut* subject = nullptr;  // the person being filmed, for the front end and the optimizer
 };
 
 enum class PlanStatus {
@@ -71,9 +73,10 @@ class TrajectoryPlanner {
   explicit TrajectoryPlanner(const TrajectoryPlannerConfig& config = {});
   const TrajectoryPlannerConfig& config() const { return config_; }
 
-  // field: J_pose, subject: the subject's keep-out (the optimizer's two field terms); either may be null.
+  // field: J_pose (may be null); problem.subject: the subject's keep-out, for the front end and the
+  // optimizer (may be null).
   PlanResult plan(const mapping::OccupancyGrid& grid, const DistanceField& distance, const PlanningProblem& problem,
-                  const FieldCost* field = nullptr, const FieldCost* subject = nullptr);
+                  const FieldCost* field = nullptr);
 
   // The two stages, for callers that time or inspect them separately (plan() = both).
   AstarResult searchFrontEnd(const mapping::OccupancyGrid& grid, const PlanningProblem& problem);
