@@ -23,9 +23,11 @@ tf_timeout: 0.05                # s of sim time to wait for world -> camera at t
 use_human_state: true           # subject position from /human/state (sim) when fresh, else from the image
 human_state_timeout: 0.5        # s
 
-# The field over a short window, turned to the newest camera bearing, so the guidance does not flicker.
-smoothing_window: 0.3           # s of sim time (0: no smoothing)
-smoothing_max_frames: 5
+# The field as the mean over the frames of a window, each turned to the newest camera bearing: every
+# frame predicts the views around the person from where the camera is then, and a single frame's best
+# view moves with the drone; the mean over the views the drone passed through is the consensus it flies to.
+smoothing_window: 2.0           # s of sim time (0: no smoothing)
+smoothing_max_frames: 30
 ground_z: 0.0                   # m
 ankle_height: 0.09              # m: the ankle keypoints above the ground (subject position from the image)
 pelvis_height: 0.95             # m: fallback when the ankles are not seen
