@@ -7,6 +7,14 @@
 #include <string>
 
 namespace active_hpe::planning {
+namespace {
+
+// Unit vector at a world yaw and an elevation above the horizontal.
+Eigen::Vector3d unitDirection(double azimuth, double elevation) {
+  return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+}
+
+}  // namespace
 
 void PerceptionFieldConfig::validate() const {
   if (!(min_distance > 0.0))
@@ -51,13 +59,15 @@ int PerceptionField::nearestColumn(double world_azimuth) const {
 }
 
 Eigen::Vector3d PerceptionField::cellDirection(int cell) const {
-  const double azimuth = worldAzimuth(azimuthColumn(cell));
-  const double elevation = elevations_[elevationRow(cell)];
-  return {std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), std::sin(elevation)};
+  return unitDirection(worldAzimuth(azimuthColumn(cell)), elevations_[elevationRow(cell)]);
 }
 
 Eigen::Vector3d PerceptionField::viewpoint(int cell, double distance) const {
   return centre_ + distance * cellDirection(cell);
+}
+
+Eigen::Vector3d PerceptionField::viewpointAt(double world_azimuth, int elevation_row, double distance) const {
+  return centre_ + distance * unitDirection(world_azimuth, elevations_[elevation_row]);
 }
 
 double PerceptionField::bandPenalty(double range, double* derivative) const {

@@ -92,14 +92,17 @@ visualization_msgs::MarkerArray perceptionFieldMarkers(const PerceptionField& fi
   return markers;
 }
 
-sensor_msgs::PointCloud2 pesdfSlice(const PEsdf& pesdf, double height, const std::string& frame_id, const ros::Time& stamp) {
+sensor_msgs::PointCloud2 pesdfSlice(const PEsdf& pesdf, const Eigen::Vector3d& centre, double hole_radius,
+                                    const std::string& frame_id, const ros::Time& stamp) {
   pcl::PointCloud<pcl::PointXYZI> cloud;
   const VoxelBox& box = pesdf.box();
   if (!pesdf.empty()) {
-    const int z = std::clamp(static_cast<int>(std::floor(height / box.resolution)) - box.origin.z(), 0, box.cells.z() - 1);
+    const int z =
+        std::clamp(static_cast<int>(std::floor(centre.z() / box.resolution)) - box.origin.z(), 0, box.cells.z() - 1);
     for (int x = 0; x < box.cells.x(); ++x)
       for (int y = 0; y < box.cells.y(); ++y) {
         const Eigen::Vector3d c = box.cellCentre(x, y, z);
+        if ((c - centre).head<2>().norm() < hole_radius) continue;
         pcl::PointXYZI p;
         p.x = static_cast<float>(c.x());
         p.y = static_cast<float>(c.y());

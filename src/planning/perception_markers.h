@@ -19,7 +19,9 @@ visualization_msgs::MarkerArray perceptionFieldMarkers(const PerceptionField& fi
                                                        double radius, const std::string& frame_id,
                                                        const ros::Time& stamp);
 
-// Cell centres of the P-ESDF at the height nearest to `height`, intensity = Xi.
-sensor_msgs::PointCloud2 pesdfSlice(const PEsdf& pesdf, double height, const std::string& frame_id, const ros::Time& stamp);
+// Cell centres of the P-ESDF in the layer nearest to the height of `centre`, intensity = Xi, leaving
+// out the cells closer than `hole_radius` (horizontally) to it: the subject stays visible from above.
+sensor_msgs::PointCloud2 pesdfSlice(const PEsdf& pesdf, const Eigen::Vector3d& centre, double hole_radius,
+                                    const std::string& frame_id, const ros::Time& stamp);
 
 }  // namespace active_hpe::planning

@@ -291,8 +291,11 @@ class PlannerNodelet : public nodelet::Nodelet {
       markers_pub_.publish(perceptionFieldMarkers(*planner_->lastField(), &*plan.decision,
                                                   planner_->config().viewpoints.preferred_distance,
                                                   node_config_.frame_id, now));
-    if (plan.decision && !planner_->pesdf().empty() && pesdf_pub_.getNumSubscribers() > 0)
-      pesdf_pub_.publish(pesdfSlice(planner_->pesdf(), vehicle_->position.z(), node_config_.frame_id, now));
+    // At the field's centre, the height of its lowest viewpoints, below the drone, and open over the
+    // keep-out around the person: the slice covers neither the drone nor the person in the top view.
+    if (plan.decision && planner_->lastField() && !planner_->pesdf().empty() && pesdf_pub_.getNumSubscribers() > 0)
+      pesdf_pub_.publish(pesdfSlice(planner_->pesdf(), planner_->lastField()->centre(),
+                                    planner_->config().subject_keep_out, node_config_.frame_id, now));
   }
 
   PlannerNodeConfig node_config_;

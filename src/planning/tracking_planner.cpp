@@ -24,12 +24,6 @@ double modeViewAngle(ViewMode mode) {
   }
 }
 
-// One switch for committing to observed space only: the trajectories and the viewpoints.
-TrackingPlannerConfig withSharedObservedSpace(TrackingPlannerConfig config) {
-  config.viewpoints.require_observed = config.trajectory.observed_space.enabled;
-  return config;
-}
-
 // A 1-D spline through samples at a uniform interval, with end slopes from the samples.
 UniformBspline fitScalar(const Eigen::RowVectorXd& samples, double interval) {
   const int n = static_cast<int>(samples.size());
@@ -77,13 +71,12 @@ void TrackingPlannerConfig::validate() const {
 }
 
 TrackingPlanner::TrackingPlanner(const TrackingPlannerConfig& config)
-    : config_(withSharedObservedSpace(config)), trajectory_planner_(config_.trajectory), selector_(config_.viewpoints),
+    : config_(config), trajectory_planner_(config_.trajectory), selector_(config_.viewpoints),
       pesdf_(config_.pesdf) {
   config_.validate();
 }
 
 void TrackingPlanner::rebuildPlanners() {
-  config_ = withSharedObservedSpace(config_);
   config_.validate();
   trajectory_planner_ = TrajectoryPlanner(config_.trajectory);
   selector_ = ViewpointSelector(config_.viewpoints);
@@ -192,15 +185,15 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     }
     problem.goal_position = *waypoint;
   }
+  std::optional<SubjectKeepOut> keep_out;
+  if (config_.subject_keep_out > 0.0) keep_out.emplace(subject.predict(time), predicted, config_.subject_keep_out);
+  problem.subject = keep_out ? &*keep_out : nullptr;
   const EsdfDistanceField distance(map.esdf);
   const auto front_end_start = std::chrono::steady_clock::now();
   const AstarResult front_end = trajectory_planner_.searchFrontEnd(map.grid, problem);
   plan.front_end_ms = elapsedMs(front_end_start);
   const auto optimization_start = std::chrono::steady_clock::now();
-  std::optional<SubjectKeepOut> keep_out;
-  if (config_.subject_keep_out > 0.0) keep_out.emplace(subject.predict(time), predicted, config_.subject_keep_out);
-  plan.path = trajectory_planner_.optimizeFrontEndPath(map.grid, distance, front_end, pose_cost,
-                                                       keep_out ? &*keep_out : nullptr);
+  plan.path = trajectory_planner_.optimizeFrontEndPath(map.grid, distance, front_end, pose_cost, problem.subject);
   plan.optimization_ms = elapsedMs(optimization_start);
   if (plan.path.ok()) {
     plan.trajectory = Trajectory{0, time, *plan.path.trajectory, std::nullopt, std::nullopt};

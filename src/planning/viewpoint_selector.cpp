@@ -23,7 +23,6 @@ const char* toString(ViewpointStatus status) {
     case ViewpointStatus::kInCollision: return "in collision";
     case ViewpointStatus::kOccluded: return "occluded";
     case ViewpointStatus::kUnreachable: return "unreachable";
-    case ViewpointStatus::kUnobserved: return "unobserved";
   }
   return "?";
 }
@@ -57,7 +56,6 @@ ViewpointStatus ViewpointSelector::check(const Eigen::Vector3d& viewpoint, const
     return ViewpointStatus::kUnreachable;
   if (esdf.distance(viewpoint) < config_.collision_margin || grid.isInflatedOccupied(viewpoint))
     return ViewpointStatus::kInCollision;
-  if (config_.require_observed && grid.isUnknown(viewpoint)) return ViewpointStatus::kUnobserved;
   for (double h : config_.line_of_sight_heights)
     if (!lineOfSightClear(viewpoint, subject + Eigen::Vector3d(0.0, 0.0, h), grid)) return ViewpointStatus::kOccluded;
   return ViewpointStatus::kValid;
@@ -80,17 +78,22 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
     }
   if (!best_valid) {
     current_.reset();
-    decision.reason = "no valid viewpoint: every cell is in collision, occluded, unreachable or unobserved";
+    decision.reason = "no valid viewpoint: every cell is in collision, occluded or unreachable";
     return decision;
   }
 
   const ViewpointCandidate* chosen = best_valid;
+  // The current view stays where it was chosen, in world terms: each field's cells turn with the
+  // camera's bearing, and re-placing the kept view on the nearest cell of every new field would carry
+  // it along with the drone flying towards it.
+  ViewpointCandidate current;
   if (!current_) {
     decision.reason = "first choice";
   } else {
-    const int current_cell = field.cellIndex(field.nearestColumn(current_->world_azimuth),
-                                             std::min(current_->elevation_row, field.numElevation() - 1));
-    const ViewpointCandidate& current = decision.candidates[rank_of[current_cell]];
+    const int row = std::min(current_->elevation_row, field.numElevation() - 1);
+    current = decision.candidates[rank_of[field.cellIndex(field.nearestColumn(current_->world_azimuth), row)]];
+    current.position = field.viewpointAt(current_->world_azimuth, row, config_.preferred_distance);
+    current.status = check(current.position, subjectRoot(field), grid, esdf);
     if (current.status != ViewpointStatus::kValid) {
       decision.reason = std::string("the current view became ") + toString(current.status);
     } else if (best_valid->cell == current.cell) {
@@ -116,10 +119,17 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
       decision.second_best = c;
       break;
     }
-  // Fallback: some better-ranked view was invalid when this one was taken.
+  // Fallback: some better-ranked view was in collision or occluded when this one was taken, which
+  // obstacles and a walking subject can change. One out of reach (above the height limit) stays out
+  // of reach: returning to it is no reason to give up the hysteresis.
   bool better_invalid = false;
-  for (int r = 0; r < decision.rank; ++r) better_invalid |= decision.candidates[r].status != ViewpointStatus::kValid;
-  current_ = Choice{field.worldAzimuth(field.azimuthColumn(chosen->cell)), field.elevationRow(chosen->cell), better_invalid};
+  for (int r = 0; r < decision.rank; ++r) {
+    const ViewpointStatus status = decision.candidates[r].status;
+    better_invalid |= status == ViewpointStatus::kInCollision || status == ViewpointStatus::kOccluded;
+  }
+  const double world_azimuth =
+      chosen == &current ? current_->world_azimuth : field.worldAzimuth(field.azimuthColumn(chosen->cell));
+  current_ = Choice{world_azimuth, field.elevationRow(chosen->cell), better_invalid};
   return decision;
 }
 

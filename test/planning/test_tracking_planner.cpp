@@ -207,7 +207,8 @@ TEST(TrackingPlanner, FliesAroundTheSubjectNotThroughIt) {
   const TrackingPlan around = with.plan(0.0, vehicle, SubjectState{}, nullptr, map);
   ASSERT_TRUE(around.ok()) << toString(around.path.status);
   EXPECT_LT(closestApproach(*straight.trajectory), 1.0);
-  EXPECT_GT(closestApproach(*around.trajectory), 1.6);
+  // The front end routes around the keep-out; the optimizer's soft term holds the curve near it.
+  EXPECT_GT(closestApproach(*around.trajectory), 1.85);
 }
 
 TEST(TrackingPlanner, TheKeepOutMustLieInsideTheViewingBand) {
@@ -234,8 +235,9 @@ TEST(TrackingPlanner, ASubjectBeyondTheLocalMapIsApproached) {
 }
 
 
-TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsNotChosen) {
-  // The best views (azimuth 90 deg, at the preferred distance) lie in space the camera has not seen.
+TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsApproached) {
+  // The best views (azimuth 90 deg, at the preferred distance) lie in space the camera has not seen:
+  // chosen all the same, and flown towards as far as the trajectory can stop before that space.
   TrackingPlannerConfig config;
   config.trajectory.observed_space.enabled = true;
   const double distance = config.viewpoints.preferred_distance;
@@ -246,8 +248,12 @@ TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsNotChosen) {
   const FieldObservation field = goodAtPlus90(10.0);
   const TrackingPlan plan = planner.plan(10.1, vehicle, SubjectState{}, &field, map);
   ASSERT_TRUE(plan.decision && plan.decision->chosen) << plan.goal_reason;
-  EXPECT_EQ(plan.decision->candidates.front().status, ViewpointStatus::kUnobserved);
-  EXPECT_GT(plan.decision->rank, 0);
-  EXPECT_FALSE(map.grid.isUnknown(plan.decision->chosen->position));
-  EXPECT_NE(plan.decision->reason.find("unobserved"), std::string::npos);
+  EXPECT_EQ(plan.decision->rank, 0);
+  EXPECT_TRUE(map.grid.isUnknown(plan.decision->chosen->position));
+  ASSERT_TRUE(plan.ok()) << toString(plan.path.status);
+  ASSERT_TRUE(plan.path.observed_stop.has_value());
+  const UniformBspline& position = plan.trajectory->position;
+  const Eigen::Vector3d end = position.evaluate(position.duration());
+  EXPECT_FALSE(map.grid.isUnknown(end));
+  EXPECT_LT((end - plan.decision->chosen->position).norm(), (vehicle.position - plan.decision->chosen->position).norm());
 }

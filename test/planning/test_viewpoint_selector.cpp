@@ -101,6 +101,30 @@ TEST(ViewpointSelector, HysteresisKeepsTheViewUnlessAnotherIsClearlyBetter) {
   EXPECT_EQ(decision.chosen->cell, kSecondColumn) << decision.reason;
 }
 
+TEST(ViewpointSelector, AViewOutOfReachAboveDoesNotUndoTheHysteresis) {
+  // The best cells of the field are at 40 deg, above max_height: out of reach for good. The view
+  // taken instead (20 deg, +y) is kept while another becomes only slightly better.
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelectorConfig config;
+  config.max_height = 3.0;  // the 40 deg row is at 1 + 4 sin(40 deg) = 3.6 m
+  ViewpointSelector selector(config);
+  auto withHighBest = [](float plus_y, float minus_y) {
+    std::vector<float> errors(24 * 3, 0.7f);
+    for (int a = 0; a < 24; ++a) errors[2 * 24 + a] = 0.01f;  // every 40 deg cell: best, out of reach
+    errors[24 + kBestColumn] = plus_y;
+    errors[24 + kSecondColumn] = minus_y;
+    return PerceptionField(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  };
+  auto decision = selector.select(withHighBest(0.10f, 0.12f), world.grid, world.esdf);
+  ASSERT_TRUE(decision.chosen);
+  EXPECT_EQ(decision.candidates.front().status, ViewpointStatus::kUnreachable);
+  EXPECT_EQ(decision.chosen->cell, 24 + kBestColumn);
+  decision = selector.select(withHighBest(0.10f, 0.08f), world.grid, world.esdf);
+  EXPECT_EQ(decision.chosen->cell, 24 + kBestColumn) << decision.reason;
+  EXPECT_NE(decision.reason.find("hysteresis"), std::string::npos);
+}
+
 TEST(ViewpointSelector, TheChoiceIsKeptInWorldTermsWhenTheCameraMoves) {
   World world;
   world.esdf.update(world.grid);
@@ -115,6 +139,28 @@ TEST(ViewpointSelector, TheChoiceIsKeptInWorldTermsWhenTheCameraMoves) {
   const auto second = selector.select(turned, world.grid, world.esdf);
   EXPECT_EQ(second.chosen->cell, 0) << second.reason;
   EXPECT_NEAR(second.chosen->position.y(), first.chosen->position.y(), 1e-9);
+}
+
+TEST(ViewpointSelector, AKeptViewDoesNotMoveWithTheCamera) {
+  // Every field says "best at +90 deg from me" in a broad valley: as the camera's bearing turns in
+  // steps of 5 deg (a third of a column), the kept view must stay at world +90 deg (+y) instead of
+  // being re-placed on the nearest cell of each field and carried along.
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  Eigen::Vector3d first_position = Eigen::Vector3d::Zero();
+  for (int k = 0; k <= 10; ++k) {
+    const double bearing = k * 5.0 * M_PI / 180.0;
+    std::vector<float> errors(24 * 3, 0.7f);
+    for (int a = 0; a < 24; ++a) errors[a] = 0.1f + 0.002f * std::abs(a - kBestColumn);
+    const auto decision =
+        selector.select(PerceptionField(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), bearing), world.grid,
+                        world.esdf);
+    ASSERT_TRUE(decision.chosen);
+    if (k == 0) first_position = decision.chosen->position;
+    EXPECT_LT((decision.chosen->position - first_position).norm(), 1e-9) << "step " << k << ": " << decision.reason;
+  }
+  EXPECT_NEAR(first_position.y(), 4.0, 1e-9);
 }
 
 TEST(ViewpointSelector, RejectsViewpointsInCollisionOrOutOfReach) {

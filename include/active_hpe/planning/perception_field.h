@@ -51,6 +51,8 @@ class PerceptionField {
   Eigen::Vector3d cellDirection(int cell) const;
   // The viewpoint of a cell at `distance` from the centre.
   Eigen::Vector3d viewpoint(int cell, double distance) const;
+  // The viewpoint at a world yaw around the subject and a row's elevation, `distance` from the centre.
+  Eigen::Vector3d viewpointAt(double world_azimuth, int elevation_row, double distance) const;
 
   // Error seen from world position x: bilinear in (azimuth, elevation) of x - centre, wrapping in
   // azimuth and clamped in elevation, plus band_weight * ((r - band edge) / band edge)^2 outside the

@@ -52,7 +52,7 @@ struct VehicleState {
 
 struct TrackingPlannerConfig {
   TrajectoryPlannerConfig trajectory;
-  ViewpointSelectorConfig viewpoints;  // its require_observed follows trajectory.observed_space.enabled
+  ViewpointSelectorConfig viewpoints;
   PerceptionFieldConfig field;
   PEsdfConfig pesdf;
   ViewMode mode = ViewMode::kActive;

@@ -1,10 +1,13 @@
 #pragma once
 // Chooses where the drone should look at the subject from: the hemisphere cell with the lowest
 // predicted error whose viewpoint is safe, has a clear line of sight to the subject and can be
-// reached; else the next one, and so on. Hysteresis keeps the choice unless another valid view is
-// clearly better or the current one becomes invalid, and a fallback choice (made because better
-// views were invalid) returns to the better view as soon as it is valid again. Every decision says
-// why it was taken.
+// reached; else the next one, and so on. A viewpoint in space the camera has not observed is not
+// refused: it is approached, and the trajectory planner flies only as far as it can stop before that
+// space (observed_space.h). Refusing it would send the drone to the only views a camera aimed at the
+// person has observed, those beyond the person, behind them. Hysteresis keeps the choice unless
+// another valid view is clearly better or the current one becomes invalid, and a fallback choice
+// (made because better views were in collision or occluded) returns to the better view as soon as it
+// is valid again. Every decision says why it was taken.
 
 #include <Eigen/Core>
 
@@ -27,11 +30,10 @@ struct ViewpointSelectorConfig {
   double min_height = 0.8;           // m: viewpoints lower than this are unreachable
   double max_height = 3.5;
   double switch_gain = 0.05;         // error a valid view must beat the current one by to take over
-  bool require_observed = false;     // a viewpoint in a cell the sensor has not observed is unusable
   void validate() const;
 };
 
-enum class ViewpointStatus { kValid, kInCollision, kOccluded, kUnreachable, kUnobserved };
+enum class ViewpointStatus { kValid, kInCollision, kOccluded, kUnreachable };
 const char* toString(ViewpointStatus status);
 
 struct ViewpointCandidate {
@@ -75,7 +77,7 @@ class ViewpointSelector {
   struct Choice {
     double world_azimuth;
     int elevation_row;
-    bool fallback;  // chosen while a better-ranked view was invalid
+    bool fallback;  // chosen while a better-ranked view was in collision or occluded
   };
 
   ViewpointSelectorConfig config_;
