@@ -7,6 +7,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 import numpy as np  # noqa: E402
 
+from .viewing import goal_azimuths  # noqa: E402
+
 MARGIN = 4.0   # m around the flown area in the top view
 
 
@@ -78,7 +80,8 @@ def _start_time(log):
 
 def plot_views_over_time(log, path, title=""):
     """Top: the drone's azimuth around the person (relative to the person's facing: 0 front, 90 their
-    left, +-180 behind) at every scored frame, and the field's best and second-best views; bottom: PCK
+    left, +-180 behind) at every scored frame, the field's best and second-best views and the goal the
+    planner flew to (the viewpoint it chose, or the fixed view); bottom: PCK
     per frame. Shows why a flight went where it did and what it cost."""
     start = _start_time(log)
     views, fields, pose = log.array("views"), log.array("fields"), log.array("pose")
@@ -88,6 +91,10 @@ def plot_views_over_time(log, path, title=""):
                  label="field's best view")
         top.plot(fields[:, 0] - start, fields[:, 4], ".", color="tab:olive", markersize=2, alpha=0.3,
                  label="field's second best")
+    goals = goal_azimuths(log.array("plans"), log.array("subject"))
+    if len(goals):
+        top.plot(goals[:, 0] - start, goals[:, 1], "x", color="tab:blue", markersize=3, alpha=0.5,
+                 label="planner's goal")
     if len(views):
         top.plot(views[:, 0] - start, views[:, 1], ".", color="tab:red", markersize=3, label="drone")
     top.set_ylim(-185, 185)

@@ -32,3 +32,20 @@ def field_cell_view(cell, num_azimuth, azimuth_step, elevations, camera_position
     bearing = np.arctan2(camera_position[1] - subject_position[1], camera_position[0] - subject_position[0])
     azimuth = wrap_angle(bearing + column * azimuth_step - subject_heading)
     return float(np.degrees(azimuth)), float(np.degrees(elevations[row]))
+
+
+def goal_azimuths(plans, subject):
+    """(N, 2) rows (time s, relative azimuth deg) of the planner's goals: a run log's "plans" rows
+    (time, success, total_ms, front_end_ms, optimization_ms, goal x, y, z, ...) with a goal, each seen
+    from the person as the latest "subject" row (time, x, y, z, heading) at or before it has them."""
+    plans, subject = np.asarray(plans, dtype=np.float64), np.asarray(subject, dtype=np.float64)
+    rows = []
+    if len(subject) == 0:
+        return np.zeros((0, 2))
+    for row in plans:
+        goal = row[5:8]
+        index = np.searchsorted(subject[:, 0], row[0], side="right") - 1
+        if index < 0 or not np.all(np.isfinite(goal)):
+            continue
+        rows.append((row[0], view_of(goal, subject[index, 1:4], subject[index, 4])[0]))
+    return np.asarray(rows, dtype=np.float64).reshape(-1, 2)
