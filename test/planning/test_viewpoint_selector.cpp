@@ -182,3 +182,49 @@ TEST(ViewpointSelector, RejectsViewpointsInCollisionOrOutOfReach) {
   EXPECT_EQ(none.candidates.front().status, ViewpointStatus::kUnreachable);
   EXPECT_NE(none.reason.find("no valid viewpoint"), std::string::npos);
 }
+
+TEST(ViewpointSelector, OfTwoViewsAlmostAlikeTakesTheOneNearTheDrone) {
+  // Best at +y, second at -y, 0.01 apart; a drone on the -y side is half a turn from the best view
+  // and takes the second; a best view clearly better than the transit (0.02 per rad beyond 45 deg)
+  // still wins.
+  World world;
+  world.esdf.update(world.grid);
+  const Eigen::Vector3d drone_on_minus_y(0.0, -4.0, 1.0);
+  ViewpointSelector selector;
+  auto decision = selector.select(field(0.10f, 0.11f), world.grid, world.esdf, drone_on_minus_y);
+  ASSERT_TRUE(decision.chosen);
+  EXPECT_EQ(decision.chosen->cell, kSecondColumn) << decision.reason;
+  EXPECT_NEAR(decision.candidates.front().transit, 0.0, 1e-9);
+  EXPECT_NEAR(decision.second_best->transit, 0.02 * 0.75 * M_PI, 1e-9);
+
+  ViewpointSelector fresh;
+  decision = fresh.select(field(0.10f, 0.25f), world.grid, world.esdf, drone_on_minus_y);
+  EXPECT_EQ(decision.chosen->cell, kBestColumn) << decision.reason;
+  // Without the drone's position only the error counts.
+  ViewpointSelector blind;
+  EXPECT_EQ(blind.select(field(0.10f, 0.11f), world.grid, world.esdf).chosen->cell, kBestColumn);
+}
+
+TEST(ViewpointSelector, WithinTheFreeAngleTheErrorAloneCounts) {
+  // The drone 30 deg from the best view (+y) and right at a view 0.005 worse: the best view is taken.
+  World world;
+  world.esdf.update(world.grid);
+  std::vector<float> errors(24 * 3, 0.7f);
+  errors[kBestColumn] = 0.100f;
+  errors[kBestColumn - 2] = 0.105f;  // 30 deg towards +x
+  const PerceptionField near_best(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  ViewpointSelector selector;
+  const Eigen::Vector3d drone = near_best.viewpoint(kBestColumn - 2, 4.0);
+  const auto decision = selector.select(near_best, world.grid, world.esdf, drone);
+  EXPECT_EQ(decision.chosen->cell, kBestColumn) << decision.reason;
+  EXPECT_EQ(decision.chosen->transit, 0.0);
+}
+
+TEST(ViewpointSelector, RefusesABadTransitCostOrFreeAngle) {
+  ViewpointSelectorConfig config;
+  config.transit_cost = -0.1;
+  EXPECT_THROW(ViewpointSelector{config}, std::invalid_argument);
+  config = ViewpointSelectorConfig{};
+  config.transit_free_angle = 4.0;
+  EXPECT_THROW(ViewpointSelector{config}, std::invalid_argument);
+}
