@@ -23,6 +23,8 @@ depth_cy: 0.0
 
 rate: 15.0                      # Hz of sim time (the paper runs perception at 15 Hz)
 frame_id: camera                # the optical frame (z forward, x right, y down) of the simulator's gimbal
+depth_frame_id: ""              # the depth stream's optical frame; empty: frame_id (world.launch gives the
+                                #   body-fixed depth_camera with prior_map:=false)
 world_frame: world
 world_description: ""           # world.yaml written by scripts/generate_world; empty: bare ground
 

@@ -20,9 +20,11 @@ planner:
 # hemisphere's viewpoints are (a frame with too few returns, a blind sensor, clears nothing).
 mapping:
   clear_no_return: true
-# The depth stream of a D435's depth imager (87 x 58 deg at 424 x 240), wider than the colour camera,
-# so that what the drone flies into sideways is seen.
+# The depth stream of a D435's depth imager (87 x 58 deg at 424 x 240), fixed to the body and looking
+# forward, where the planner turns the body to fly (the colour camera on the gimbal frames the person):
+# a camera that only ever looks at the person never sees the space the drone backs or sidesteps into.
 camera_sim_node:
+  depth_frame_id: depth_camera
   depth_width: 424
   depth_height: 240
   depth_fx: 223.4

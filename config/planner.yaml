@@ -40,6 +40,8 @@ viewpoints:
   transit_free_angle_deg: 45.0  # beyond this angle
 prediction_time: 0.5         # s: the goal is placed where the subject will be
 subject_keep_out: 2.0        # m, horizontal: the trajectory keeps off the subject's path until then (0: off)
+heading_speed: 0.5           # m/s: the body faces its velocity plus this towards the subject (hovering: the
+                             #   subject; flying: the way ahead, for the depth camera; the gimbal pans)
 field_hold_time: 1.5         # s: an older field no longer guides; then the default view
 default_view_angle_deg: 0.0  # from the subject's heading, without a field (front)
 baseline_elevation_deg: 20.0 # fixed-view modes

@@ -1,14 +1,17 @@
 # QuadrotorSimNodelet parameters (src/sim/ros_params.cpp reads them; defaults in the library Configs).
 # A key it does not know (a misspelling) stops it at start, naming the key.
 tick_rate: 500.0          # wall Hz of the physics/clock loop
-odom_rate: 100.0          # sim Hz of /sim/odom and tf world -> base_link -> camera
+odom_rate: 100.0          # sim Hz of /sim/odom and tf world -> base_link -> camera, depth_camera
 marker_rate: 10.0         # sim Hz of the drone and frustum markers
 frustum_depth: 2.0        # m
 subject_target_height: 1.0  # m above the person's root that the gimbal keeps centred
 collision_radius: 0.25    # m
 world_frame: world
 body_frame: base_link
-camera_frame: camera
+camera_frame: camera             # the gimbal's colour camera (optical frame)
+depth_camera_frame: depth_camera # the body-fixed depth camera, looking forward (optical frame)
+depth_mount_offset: [0.12, 0.0, 0.0]  # m in base_link
+depth_mount_pitch: 0.0           # rad, positive down
 
 clock:
   step: 0.0016666666666666668  # s: physics at 600 Hz (RK4), 40 steps per 15 Hz camera frame, so lockstep holds at exact frame times
@@ -38,8 +41,9 @@ controller:
   max_tilt: 0.6
   max_acceleration: 15.0
 
-gimbal:
-  max_rate: 1.5           # rad/s
+gimbal:                   # pan-tilt, stabilised in world; it pans to keep the subject centred
+  max_rate: 1.5           # rad/s of pitch
+  max_pan_rate: 3.0       # rad/s of pan
   min_pitch: -0.5         # rad, up
   max_pitch: 1.4          # rad, down
   mount_offset: [0.1, 0.0, -0.05]

@@ -80,6 +80,7 @@ TrackingPlannerConfig trackingPlannerConfigFromRos(ParamReader& p) {
   read(p, "pesdf/rho", &c.pesdf.rho);
   read(p, "prediction_time", &c.prediction_time);
   read(p, "subject_keep_out", &c.subject_keep_out);
+  read(p, "heading_speed", &c.heading_speed);
   read(p, "field_hold_time", &c.field_hold_time);
   readDegrees(p, "default_view_angle_deg", &c.default_view_angle);
   readDegrees(p, "baseline_elevation_deg", &c.baseline_elevation);

@@ -64,6 +64,7 @@ void TrackingPlannerConfig::validate() const {
   require(std::abs(baseline_elevation) < 0.5 * M_PI, "baseline_elevation must be within (-pi/2, pi/2)");
   require(goal_search_step > 0.0, "goal_search_step must be > 0");
   require(goal_search_steps >= 0, "goal_search_steps must be >= 0");
+  require(heading_speed > 0.0, "heading_speed must be > 0");
   require(subject_keep_out >= 0.0 && subject_keep_out < field.min_distance,
           "subject_keep_out must be in [0, field.min_distance)");
   require(viewpoints.preferred_distance >= field.min_distance && viewpoints.preferred_distance <= field.max_distance,
@@ -237,8 +238,10 @@ void TrackingPlanner::addYawAndPitch(double time, const VehicleState& vehicle, c
     const Eigen::Vector3d look_at =
         subject.predict(time + t) + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height);
     const Eigen::Vector3d to_subject = look_at - p;
+    const Eigen::Vector2d towards_subject = to_subject.head<2>().normalized();
+    const Eigen::Vector2d heading = position.evaluateDerivative(t, 1).head<2>() + config_.heading_speed * towards_subject;
     // Unwrapped: each sample continues from the previous one, the first from the vehicle's yaw.
-    previous_yaw += active_hpe::wrapToPi(std::atan2(to_subject.y(), to_subject.x()) - previous_yaw);
+    previous_yaw += active_hpe::wrapToPi(std::atan2(heading.y(), heading.x()) - previous_yaw);
     yaw[k] = previous_yaw;
     pitch[k] = std::atan2(-to_subject.z(), to_subject.head<2>().norm());  // positive down
   }

@@ -8,7 +8,7 @@ add_library(active_hpe_sim
   forest_world.cpp
   quadrotor_dynamics.cpp
   so3_controller.cpp
-  pitch_gimbal.cpp
+  gimbal.cpp
   sim_clock.cpp
 )
 target_include_directories(active_hpe_sim PUBLIC ${PROJECT_SOURCE_DIR}/include ${OpenCV_INCLUDE_DIRS})

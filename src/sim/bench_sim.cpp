@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/gimbal.h"
 #include "active_hpe/sim/quadrotor_dynamics.h"
 #include "active_hpe/sim/so3_controller.h"
 #include "active_hpe/sim/world_description.h"
@@ -61,14 +61,13 @@ std::vector<double> benchmarkDynamics(int batches, int steps_per_batch) {
 std::vector<double> benchmarkDepth(const sim::WorldDescription& world, int frames) {
   const sim::ForestWorld forest = world.forest();
   const active_hpe::PinholeCamera camera;  // 640 x 480, D435-like
-  sim::PitchGimbal gimbal;
-  for (int i = 0; i < 100; ++i) gimbal.step(0.2, 0.1);
   std::vector<double> per_frame;
   for (int f = 0; f < frames; ++f) {
     // Circle the person at the drone's start distance, looking at them.
     const double azimuth = 2.0 * M_PI * f / frames;
     const double distance = world.drone_start.head<2>().norm();
     const Eigen::Quaterniond body(Eigen::AngleAxisd(azimuth + M_PI, Eigen::Vector3d::UnitZ()));
+    const sim::Gimbal gimbal(sim::GimbalConfig{}, 0.2, azimuth + M_PI);
     Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
     T_world_body.linear() = body.toRotationMatrix();
     T_world_body.translation() = Eigen::Vector3d(distance * std::cos(azimuth), distance * std::sin(azimuth), world.drone_start[2]);

@@ -20,7 +20,7 @@
 #include "active_hpe/HumanState.h"
 #include "active_hpe/PositionCommand.h"
 #include "active_hpe/sim/forest_world.h"
-#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/gimbal.h"
 #include "active_hpe/sim/quadrotor_dynamics.h"
 #include "active_hpe/sim/sim_clock.h"
 #include "active_hpe/sim/so3_controller.h"
@@ -53,7 +53,6 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     forest_ = world_.forest();
     dynamics_ = std::make_unique<QuadrotorDynamics>(settings_.quadrotor);
     controller_ = std::make_unique<So3Controller>(settings_.controller, settings_.quadrotor);
-    gimbal_ = PitchGimbal(settings_.gimbal);
 
     // The explicit pose, else the world's free start, else 1 m above the origin of an empty world.
     const Eigen::Vector4d start = settings_.initial_pose.value_or(
@@ -63,6 +62,7 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     state.orientation = Eigen::AngleAxisd(start[3], Eigen::Vector3d::UnitZ());
     state.rotor_rpm = Eigen::Vector4d::Constant(settings_.quadrotor.hoverRpm());
     dynamics_->setState(state);
+    gimbal_ = Gimbal(settings_.gimbal, 0.0, start[3]);
     // Until a command arrives: hover where it starts.
     reference_.position = state.position;
     reference_.yaw = start[3];
@@ -123,7 +123,8 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     for (int i = 0; i < due; ++i) {
       const QuadrotorState& state = dynamics_->state();
       dynamics_->setRotorCommand(dynamics_->mix(controller_->compute(state, reference_)));
-      gimbal_.step(gimbalTarget(state), dt);
+      const Eigen::Vector2d target = gimbalTarget(state);
+      gimbal_.step(target[0], target[1], dt);
       dynamics_->step(dt);
       clock_->advance(1);
       // Odometry at its exact sim-time rate, even when one tick takes many steps.
@@ -144,11 +145,16 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     if (publish_markers) publishMarkers(now);
   }
 
-  double gimbalTarget(const QuadrotorState& state) const {
-    if (commanded_pitch_) return *commanded_pitch_;
-    if (!subject_) return gimbal_.pitch();
+  // (pitch, pan): the commanded pitch, else straight at the subject; the pan at the subject (the
+  // gimbal tracks it, as a film drone's does). Without a subject the pitch holds and the pan follows
+  // the body's yaw.
+  Eigen::Vector2d gimbalTarget(const QuadrotorState& state) const {
+    if (!subject_) {
+      const Eigen::Vector3d forward = state.orientation * Eigen::Vector3d::UnitX();
+      return Eigen::Vector2d(commanded_pitch_.value_or(std::nan("")), std::atan2(forward.y(), forward.x()));
+    }
     const Eigen::Vector3d camera = state.position + state.orientation * settings_.gimbal.mount_offset;
-    return pitchToward(camera, *subject_);
+    return Eigen::Vector2d(commanded_pitch_.value_or(pitchToward(camera, *subject_)), yawToward(camera, *subject_));
   }
 
   void publishState(const ros::Time& now) {
@@ -172,7 +178,13 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     camera.header.stamp = now;
     camera.header.frame_id = settings_.body_frame;
     camera.child_frame_id = settings_.camera_frame;
-    tf_broadcaster_.sendTransform({body, camera});
+    Eigen::Isometry3d depth_in_body = Eigen::Isometry3d::Identity();
+    depth_in_body.translation() = settings_.depth_mount_offset;
+    depth_in_body.linear() = levelOpticalRotation(0.0, settings_.depth_mount_pitch);
+    geometry_msgs::TransformStamped depth = tf2::eigenToTransform(depth_in_body);
+    depth.header = camera.header;
+    depth.child_frame_id = settings_.depth_camera_frame;
+    tf_broadcaster_.sendTransform({body, camera, depth});
 
     if (forest_.distanceToObstacles(s.position) < settings_.collision_radius) {
       NODELET_WARN_THROTTLE(1.0, "the drone hits an obstacle at (%.2f, %.2f, %.2f)", s.position.x(), s.position.y(),
@@ -192,7 +204,7 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
   ForestWorld forest_{std::vector<Trunk>{}};
   std::unique_ptr<QuadrotorDynamics> dynamics_;
   std::unique_ptr<So3Controller> controller_;
-  PitchGimbal gimbal_;
+  Gimbal gimbal_;
   std::unique_ptr<SimClock> clock_;
   FlatOutput reference_;
   std::optional<double> commanded_pitch_;

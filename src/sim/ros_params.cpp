@@ -56,6 +56,14 @@ void SimNodeSettings::validate() const {
   positive(collision_radius, "collision_radius");
   if (!std::isfinite(subject_target_height)) throw std::invalid_argument("SimNodeSettings.subject_target_height must be finite");
   if (initial_pose && !initial_pose->allFinite()) throw std::invalid_argument("SimNodeSettings.initial_pose must be finite");
+  if (!depth_mount_offset.allFinite()) throw std::invalid_argument("SimNodeSettings.depth_mount_offset must be finite");
+  if (!(std::abs(depth_mount_pitch) < M_PI_2))
+    throw std::invalid_argument("SimNodeSettings.depth_mount_pitch must be within (-pi/2, pi/2), got " +
+                                std::to_string(depth_mount_pitch));
+  for (const std::string* frame : {&world_frame, &body_frame, &camera_frame, &depth_camera_frame})
+    if (frame->empty()) throw std::invalid_argument("SimNodeSettings: a frame name is empty");
+  if (depth_camera_frame == camera_frame)
+    throw std::invalid_argument("SimNodeSettings.depth_camera_frame must differ from camera_frame");
 }
 
 SimNodeSettings loadSimNodeSettings(ParamReader& p) {
@@ -85,6 +93,7 @@ SimNodeSettings loadSimNodeSettings(ParamReader& p) {
 
   GimbalConfig& g = s.gimbal;
   p.read("gimbal/max_rate", g.max_rate);
+  p.read("gimbal/max_pan_rate", g.max_pan_rate);
   p.read("gimbal/min_pitch", g.min_pitch);
   p.read("gimbal/max_pitch", g.max_pitch);
   p.readVector("gimbal/mount_offset", g.mount_offset);
@@ -130,6 +139,9 @@ SimNodeSettings loadSimNodeSettings(ParamReader& p) {
   p.read("world_frame", s.world_frame);
   p.read("body_frame", s.body_frame);
   p.read("camera_frame", s.camera_frame);
+  p.read("depth_camera_frame", s.depth_camera_frame);
+  p.readVector("depth_mount_offset", s.depth_mount_offset);
+  p.read("depth_mount_pitch", s.depth_mount_pitch);
   p.validate(s, "");
   return s;
 }

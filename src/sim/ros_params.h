@@ -10,7 +10,7 @@
 
 #include "active_hpe/common/pinhole_camera.h"
 #include "active_hpe/ros/param_reader.h"
-#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/gimbal.h"
 #include "active_hpe/sim/quadrotor_dynamics.h"
 #include "active_hpe/sim/sim_clock.h"
 #include "active_hpe/sim/so3_controller.h"
@@ -33,6 +33,11 @@ struct SimNodeSettings {
   double subject_target_height = 1.0;   // m above the person's root the gimbal centres
   double collision_radius = 0.25;       // m: closer to an obstacle is reported as a collision
   std::string world_frame = "world", body_frame = "base_link", camera_frame = "camera";
+  // The depth camera: fixed to the body, looking forward (along base_link's x) and depth_mount_pitch
+  // down, so that it sees where the vehicle flies while the gimbal's colour camera frames the subject.
+  std::string depth_camera_frame = "depth_camera";
+  Eigen::Vector3d depth_mount_offset = Eigen::Vector3d(0.12, 0.0, 0.0);  // m in base_link
+  double depth_mount_pitch = 0.0;                                         // rad, positive down
 
   void validate() const;
 };

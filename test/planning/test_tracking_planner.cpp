@@ -257,3 +257,29 @@ TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsApproached) {
   EXPECT_FALSE(map.grid.isUnknown(end));
   EXPECT_LT((end - plan.decision->chosen->position).norm(), (vehicle.position - plan.decision->chosen->position).norm());
 }
+
+TEST(TrackingPlanner, TheBodyFacesWhereItFliesAndTheSubjectWhenItStops) {
+  // From in front of the subject to the side view: at full speed the body (and its depth camera)
+  // faces its velocity, within what heading_speed towards the subject adds; at rest, the subject.
+  const MapSnapshot map = makeMap();
+  TrackingPlannerConfig config;
+  config.mode = ViewMode::kSide;
+  TrackingPlanner planner(config);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(4.0, 0.0, 1.5);
+  const TrackingPlan plan = planner.plan(0.0, vehicle, SubjectState{}, nullptr, map);
+  ASSERT_TRUE(plan.ok()) << plan.goal_reason;
+  const Trajectory& trajectory = *plan.trajectory;
+  double fastest = 0.0, fastest_time = 0.0;
+  for (double t = 0.0; t <= trajectory.position.duration(); t += 0.05) {
+    const double speed = trajectory.position.evaluateDerivative(t, 1).head<2>().norm();
+    if (speed > fastest) fastest = speed, fastest_time = t;
+  }
+  ASSERT_GT(fastest, 1.0);
+  const Eigen::Vector3d velocity = trajectory.position.evaluateDerivative(fastest_time, 1);
+  const double yaw = trajectory.yaw->evaluate(fastest_time)[0];
+  EXPECT_LT(std::abs(std::remainder(yaw - std::atan2(velocity.y(), velocity.x()), 2 * M_PI)),
+            std::asin(config.heading_speed / fastest) + 0.1);
+  const Eigen::Vector3d end = trajectory.position.evaluate(trajectory.position.duration());
+  EXPECT_NEAR(std::remainder(yawAtEnd(trajectory) - std::atan2(-end.y(), -end.x()), 2 * M_PI), 0.0, 0.1);
+}

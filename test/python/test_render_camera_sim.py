@@ -142,3 +142,21 @@ def test_a_missing_world_file_names_the_parameter():
     with pytest.raises(ValueError) as error:
         CameraSimulator.from_config(CameraSimConfig(world_description="/nonexistent/world.yaml"))
     assert "world_description" in str(error.value)
+
+
+def test_a_depth_camera_of_its_own_frame_sees_where_it_looks(tmp_path):
+    # The colour camera looks along +x at a trunk 4 m away; the depth camera, in a frame of its own,
+    # looks along -y at a trunk 3 m away: each stream shows its own trunk.
+    looking_along_minus_y = look_at((0.0, 0.0, 1.5), (0.0, -1.0, 1.5))
+    with simulator_in_world(tmp_path, "trunks: [[4.0, 0.0, 0.3, 3.0], [0.0, -3.0, 0.3, 3.0]]\n",
+                            depth_frame_id="depth_camera") as simulator:
+        frame = simulator.capture(LOOKING_ALONG_X, looking_along_minus_y)
+        assert frame.depth[240, 320] == pytest.approx(2.7, abs=0.01)           # 3 m minus the radius
+        assert frame.depth_metres[240, 320] == pytest.approx(3.7, abs=0.01)    # the colour view's own depth
+        with pytest.raises(ValueError, match="T_world_depth"):
+            simulator.capture(LOOKING_ALONG_X)
+
+
+def test_the_depth_frame_must_differ_from_the_colour_frame():
+    with pytest.raises(ValueError, match="depth_frame_id"):
+        CameraSimConfig.from_params({"frame_id": "camera", "depth_frame_id": "camera"})

@@ -2,47 +2,60 @@
 
 #include <cmath>
 
-#include "active_hpe/sim/pitch_gimbal.h"
+#include "active_hpe/sim/gimbal.h"
 #include "active_hpe/sim/sim_clock.h"
 
 namespace sim = active_hpe::sim;
 
-TEST(PitchGimbal, PitchTowardATarget) {
+TEST(Gimbal, PitchAndYawTowardATarget) {
   EXPECT_NEAR(sim::pitchToward({0, 0, 2}, {2, 0, 0}), M_PI / 4, 1e-12);   // 45 deg down
   EXPECT_NEAR(sim::pitchToward({0, 0, 0}, {0, 3, 3}), -M_PI / 4, 1e-12);  // 45 deg up
   EXPECT_NEAR(sim::pitchToward({1, 1, 1}, {5, 4, 1}), 0.0, 1e-12);
+  EXPECT_NEAR(sim::yawToward({1, 1, 1}, {1, 4, 0}), M_PI / 2, 1e-12);
+  EXPECT_NEAR(sim::yawToward({1, 1, 1}, {-2, 1, 3}), M_PI, 1e-12);
 }
 
-TEST(PitchGimbal, RateLimitAndRange) {
+TEST(Gimbal, RateLimitsAndRange) {
   sim::GimbalConfig config;
   config.max_rate = 1.0;
-  sim::PitchGimbal gimbal(config);
-  gimbal.step(0.8, 0.1);
+  config.max_pan_rate = 2.0;
+  sim::Gimbal gimbal(config, 0.0, 3.0);
+  gimbal.step(0.8, -3.0, 0.1);
   EXPECT_NEAR(gimbal.pitch(), 0.1, 1e-12);
-  for (int i = 0; i < 100; ++i) gimbal.step(0.8, 0.1);
+  EXPECT_NEAR(std::remainder(gimbal.pan() - 3.2, 2.0 * M_PI), 0.0, 1e-12);  // the short way round, through pi
+  for (int i = 0; i < 100; ++i) gimbal.step(0.8, -3.0, 0.1);
   EXPECT_NEAR(gimbal.pitch(), 0.8, 1e-12);  // arrives, no overshoot
-  for (int i = 0; i < 100; ++i) gimbal.step(3.0, 0.1);
+  EXPECT_NEAR(gimbal.pan(), -3.0, 1e-12);
+  for (int i = 0; i < 100; ++i) gimbal.step(3.0, std::nan(""), 0.1);
   EXPECT_NEAR(gimbal.pitch(), config.max_pitch, 1e-12);
-  gimbal.step(std::nan(""), 0.1);  // ignored
+  EXPECT_NEAR(gimbal.pan(), -3.0, 1e-12);  // a NaN target holds the axis
+  gimbal.step(std::nan(""), 1.0, 0.1);
   EXPECT_NEAR(gimbal.pitch(), config.max_pitch, 1e-12);
   config.min_pitch = 1.0;
   config.max_pitch = 0.5;
-  EXPECT_THROW(sim::PitchGimbal{config}, std::invalid_argument);
+  EXPECT_THROW(sim::Gimbal{config}, std::invalid_argument);
+  config = sim::GimbalConfig{};
+  config.max_pan_rate = 0.0;
+  EXPECT_THROW(sim::Gimbal{config}, std::invalid_argument);
 }
 
-TEST(PitchGimbal, OpticalAxisKeepsItsPitchWhateverTheBodyPitch) {
-  sim::PitchGimbal gimbal;
-  for (int i = 0; i < 100; ++i) gimbal.step(0.3, 0.1);
+TEST(Gimbal, OpticalAxisKeepsItsYawAndPitchWhateverTheBodyAttitude) {
+  sim::Gimbal gimbal;
+  for (int i = 0; i < 100; ++i) gimbal.step(0.3, 1.2, 0.1);
   ASSERT_NEAR(gimbal.pitch(), 0.3, 1e-12);
-  for (double body_pitch : {-0.3, 0.0, 0.25}) {
-    const Eigen::Quaterniond body(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::AngleAxisd(body_pitch, Eigen::Vector3d::UnitY()));
+  ASSERT_NEAR(gimbal.pan(), 1.2, 1e-12);
+  for (const Eigen::Vector3d& attitude : {Eigen::Vector3d(1.2, -0.3, 0.0), Eigen::Vector3d(1.2, 0.0, 0.0),
+                                          Eigen::Vector3d(-2.0, 0.25, 0.2), Eigen::Vector3d(0.4, 0.1, -0.3)}) {
+    // yaw, pitch, roll of the body: the camera must not follow any of them.
+    const Eigen::Quaterniond body(Eigen::AngleAxisd(attitude[0], Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(attitude[1], Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(attitude[2], Eigen::Vector3d::UnitX()));
     const Eigen::Isometry3d camera = gimbal.cameraInBody(body);
     EXPECT_NEAR((camera.translation() - Eigen::Vector3d(0.1, 0.0, -0.05)).norm(), 0.0, 1e-12);
     const Eigen::Matrix3d world_camera = body.toRotationMatrix() * camera.linear();
     const Eigen::Vector3d optical_axis = world_camera.col(2);  // z forward
-    EXPECT_NEAR(std::asin(-optical_axis.z()), 0.3, 1e-9) << body_pitch;
-    EXPECT_NEAR(std::atan2(optical_axis.y(), optical_axis.x()), 1.2, 1e-9);  // yaws with the body
+    EXPECT_NEAR(std::asin(-optical_axis.z()), 0.3, 1e-9) << attitude.transpose();
+    EXPECT_NEAR(std::atan2(optical_axis.y(), optical_axis.x()), 1.2, 1e-9);  // the pan, not the body's yaw
     EXPECT_NEAR(world_camera.col(0).z(), 0.0, 1e-9);                         // x right stays level
     EXPECT_LT(world_camera.col(1).z(), 0.0);                                 // y points down
   }

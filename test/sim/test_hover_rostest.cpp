@@ -9,6 +9,8 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "active_hpe/PositionCommand.h"
@@ -81,15 +83,18 @@ TEST(SimHover, CommandedHoverHoldsPositionOnSimTime) {
   EXPECT_NEAR(rate, 100.0, 5.0);
   EXPECT_GT(recorder.clock_messages, 20);
 
-  // The camera frame: at the commanded gimbal pitch (0.2 rad down) and the commanded yaw.
-  geometry_msgs::TransformStamped camera;
-  ASSERT_NO_THROW(camera = tf_buffer.lookupTransform("world", "camera", ros::Time(0), ros::Duration(2.0)));
-  const auto& q = camera.transform.rotation;
-  // Optical z axis in world: the third column of the rotation.
-  const double zx = 2.0 * (q.x * q.z + q.w * q.y), zy = 2.0 * (q.y * q.z - q.w * q.x),
-               zz = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
-  EXPECT_NEAR(std::asin(-zz), 0.2, 0.01);
-  EXPECT_NEAR(std::atan2(zy, zx), 0.3, 0.01);
+  // Without a subject the gimbal pans with the body: the colour camera at the commanded gimbal pitch
+  // (0.2 rad down) and the commanded yaw; the body-fixed depth camera level, at the same yaw.
+  for (const auto& [frame, pitch] : {std::pair<std::string, double>{"camera", 0.2}, {"depth_camera", 0.0}}) {
+    geometry_msgs::TransformStamped camera;
+    ASSERT_NO_THROW(camera = tf_buffer.lookupTransform("world", frame, ros::Time(0), ros::Duration(2.0)));
+    const auto& q = camera.transform.rotation;
+    // Optical z axis in world: the third column of the rotation.
+    const double zx = 2.0 * (q.x * q.z + q.w * q.y), zy = 2.0 * (q.y * q.z - q.w * q.x),
+                 zz = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
+    EXPECT_NEAR(std::asin(-zz), pitch, 0.01) << frame;
+    EXPECT_NEAR(std::atan2(zy, zx), 0.3, 0.01) << frame;
+  }
 }
 
 int main(int argc, char** argv) {

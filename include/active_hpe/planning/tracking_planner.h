@@ -6,7 +6,8 @@
 //     baselines `front`, `side`, `back` at a fixed view angle (0, 90, 180 deg) from the subject's
 //     heading, without J_pose; a field too old falls back to the default view;
 //  3. plan to it (kinodynamic A* + B-spline optimisation, TrajectoryPlanner);
-//  4. add yaw and gimbal pitch splines that keep the subject centred along the way.
+//  4. add a yaw spline that turns the body (and its depth camera) towards where it flies, and a gimbal
+//     pitch spline that keeps the subject centred (the gimbal pans to the subject itself).
 
 #include <Eigen/Core>
 
@@ -65,6 +66,9 @@ struct TrackingPlannerConfig {
   // m: the optimizer keeps the vehicle this far (horizontally) from the subject's path from now to
   // prediction_time ahead (subject_keep_out.h), in every mode; 0: no keep-out. Below field.min_distance.
   double subject_keep_out = 2.0;
+  // m/s: the body faces the sum of its horizontal velocity and this speed towards the subject: the
+  // subject when hovering, the way ahead when flying faster, so the depth camera sees where it goes.
+  double heading_speed = 0.5;
   void validate() const;  // throws std::invalid_argument naming the bad field
 };
 

@@ -29,6 +29,9 @@ class CameraSimConfig:
     cy: float = 239.5
     rate: float = 15.0                 # Hz of sim time
     frame_id: str = "camera"           # optical frame: z forward, x right, y down
+    # The depth stream's optical frame; empty: the colour camera's. A depth camera of its own (fixed to
+    # the body, looking where the vehicle flies) is a second view, rendered from that frame's pose.
+    depth_frame_id: str = ""
     world_frame: str = "world"
     world_description: str = ""        # world YAML of scripts/generate_world; empty: bare ground
     # The depth stream's own intrinsics; depth_width 0: aligned to the colour image (same intrinsics).
@@ -70,6 +73,7 @@ class CameraSimConfig:
         need(self.depth_encoding in DEPTH_ENCODINGS, "depth_encoding", f"must be one of {DEPTH_ENCODINGS}")
         need(bool(self.frame_id), "frame_id", "must not be empty")
         need(bool(self.world_frame), "world_frame", "must not be empty")
+        need(self.depth_frame_id != self.frame_id, "depth_frame_id", "must differ from frame_id (empty: the same frame)")
         need(self.depth_max_range < self.render_far, "depth_max_range", "must be below render_far")
         self.depth_sensor_config().validate()
         if not self.depth_aligned():
@@ -84,6 +88,14 @@ class CameraSimConfig:
 
     def depth_aligned(self):
         return self.depth_width == 0
+
+    def depth_frame(self):
+        """The depth stream's frame id."""
+        return self.depth_frame_id or self.frame_id
+
+    def depth_is_own_view(self):
+        """Whether depth is rendered apart from colour (its own intrinsics or its own frame)."""
+        return not self.depth_aligned() or bool(self.depth_frame_id)
 
     def depth_camera(self):
         """The depth stream's intrinsics (the colour camera's when aligned)."""
@@ -124,7 +136,7 @@ class CameraSimulator:
         self.renderer.set_static_scene(self.world)
         # A depth stream of its own is a second view without shadows, culled at the sensor's range.
         self.depth_renderer = None
-        if not self.config.depth_aligned():
+        if self.config.depth_is_own_view():
             self.depth_renderer = Renderer(self.depth_camera, far=self.config.depth_max_range * 1.01, shadows=False)
             self.depth_renderer.set_static_scene(self.world)
         self.sensor = DepthSensor(self.config.depth_sensor_config())
@@ -151,11 +163,15 @@ class CameraSimulator:
         for renderer in self._renderers():
             renderer.remove_mesh(PERSON_MESH)
 
-    def capture(self, T_world_camera):
-        """One frame from the camera whose optical frame is at T_world_camera (4x4) in world (both
-        streams share that frame: the depth imager's offset from the colour camera is neglected)."""
+    def capture(self, T_world_camera, T_world_depth=None):
+        """One frame from the camera whose optical frame is at T_world_camera (4x4) in world; the depth
+        stream from T_world_depth (its own frame), else from the colour camera's (the depth imager's
+        offset from the colour camera neglected)."""
+        if (T_world_depth is not None) != bool(self.config.depth_frame_id):
+            raise ValueError("capture: T_world_depth is needed exactly when depth_frame_id is set")
         result = self.renderer.render(T_world_camera)
-        exact_depth = self.depth_renderer.render(T_world_camera).depth if self.depth_renderer else result.depth
+        depth_pose = T_world_camera if T_world_depth is None else T_world_depth
+        exact_depth = self.depth_renderer.render(depth_pose).depth if self.depth_renderer else result.depth
         depth = encode_depth(self.sensor.measure(exact_depth), self.config.depth_encoding)
         return RgbdFrame(color=result.color, depth=depth, depth_metres=result.depth, mask=result.mask)
 
