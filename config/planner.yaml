@@ -35,9 +35,7 @@ viewpoints:
   collision_margin: 0.8      # m of ESDF at a viewpoint
   min_height: 1.0
   max_height: 3.5
-  switch_gain: 0.05          # a new view must score this much better to take over
-  transit_cost: 0.02         # score per rad of the angle around the subject from the drone to a view,
-  transit_free_angle_deg: 45.0  # beyond this angle
+  switch_gain: 0.05          # a new view must be this much better to take over
 prediction_time: 0.5         # s: the goal is placed where the subject will be
 subject_keep_out: 2.0        # m, horizontal: the trajectory keeps off the subject's path until then (0: off)
 heading_speed: 0.5           # m/s: the body faces its velocity plus this towards the subject (hovering: the

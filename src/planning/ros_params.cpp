@@ -69,8 +69,6 @@ TrackingPlannerConfig trackingPlannerConfigFromRos(ParamReader& p) {
   read(p, "viewpoints/min_height", &v.min_height);
   read(p, "viewpoints/max_height", &v.max_height);
   read(p, "viewpoints/switch_gain", &v.switch_gain);
-  read(p, "viewpoints/transit_cost", &v.transit_cost);
-  readDegrees(p, "viewpoints/transit_free_angle_deg", &v.transit_free_angle);
   read(p, "viewpoints/subject_clearance", &v.subject_clearance);
   read(p, "field/min_distance", &c.field.min_distance);
   read(p, "field/max_distance", &c.field.max_distance);

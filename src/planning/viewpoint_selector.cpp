@@ -1,8 +1,5 @@
 #include "active_hpe/planning/viewpoint_selector.h"
 
-#include <Eigen/Geometry>
-
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,8 +14,6 @@ void ViewpointSelectorConfig::validate() const {
   require(subject_clearance >= 0.0, "subject_clearance must be >= 0");
   require(max_height > min_height, "max_height must be > min_height");
   require(switch_gain >= 0.0, "switch_gain must be >= 0");
-  require(transit_cost >= 0.0, "transit_cost must be >= 0");
-  require(transit_free_angle >= 0.0 && transit_free_angle <= M_PI, "transit_free_angle must be in [0, pi]");
   require(!line_of_sight_heights.empty(), "line_of_sight_heights must not be empty");
 }
 
@@ -44,23 +39,12 @@ bool ViewpointSelector::lineOfSightClear(const Eigen::Vector3d& from, const Eige
   return true;
 }
 
-double ViewpointSelector::transit(const PerceptionField& field, const Eigen::Vector3d& viewpoint,
-                                  const std::optional<Eigen::Vector3d>& vehicle) const {
-  if (!vehicle) return 0.0;
-  const Eigen::Vector3d to_view = viewpoint - field.centre(), to_vehicle = *vehicle - field.centre();
-  if (to_view.norm() < 1e-9 || to_vehicle.norm() < 1e-9) return 0.0;
-  const double angle = std::atan2(to_view.cross(to_vehicle).norm(), to_view.dot(to_vehicle));
-  return config_.transit_cost * std::max(0.0, angle - config_.transit_free_angle);
-}
-
 ViewpointCandidate ViewpointSelector::evaluate(const PerceptionField& field, int cell, const mapping::OccupancyGrid& grid,
-                                               const mapping::EsdfMap& esdf,
-                                               const std::optional<Eigen::Vector3d>& vehicle) const {
+                                               const mapping::EsdfMap& esdf) const {
   ViewpointCandidate candidate;
   candidate.cell = cell;
   candidate.error = field.cellError(cell);
   candidate.position = field.viewpoint(cell, config_.preferred_distance);
-  candidate.transit = transit(field, candidate.position, vehicle);
   candidate.status = check(candidate.position, subjectRoot(field), grid, esdf);
   return candidate;
 }
@@ -78,14 +62,14 @@ ViewpointStatus ViewpointSelector::check(const Eigen::Vector3d& viewpoint, const
 }
 
 ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const mapping::OccupancyGrid& grid,
-                                            const mapping::EsdfMap& esdf, const std::optional<Eigen::Vector3d>& vehicle) {
+                                            const mapping::EsdfMap& esdf) {
   ViewpointDecision decision;
-  for (int cell = 0; cell < field.numCells(); ++cell) decision.candidates.push_back(evaluate(field, cell, grid, esdf, vehicle));
-  // Ties (a constant field, no drone): the lower cell first, as PerceptionField::cellsByError.
-  std::stable_sort(decision.candidates.begin(), decision.candidates.end(),
-                   [](const ViewpointCandidate& a, const ViewpointCandidate& b) { return a.score() < b.score(); });
-  std::vector<int> rank_of(decision.candidates.size());
-  for (size_t r = 0; r < decision.candidates.size(); ++r) rank_of[decision.candidates[r].cell] = static_cast<int>(r);
+  const std::vector<int> ranking = field.cellsByError();
+  std::vector<int> rank_of(ranking.size());
+  for (size_t r = 0; r < ranking.size(); ++r) {
+    rank_of[ranking[r]] = static_cast<int>(r);
+    decision.candidates.push_back(evaluate(field, ranking[r], grid, esdf));
+  }
   const ViewpointCandidate* best_valid = nullptr;
   for (const ViewpointCandidate& c : decision.candidates)
     if (c.status == ViewpointStatus::kValid) {
@@ -109,23 +93,22 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
     const int row = std::min(current_->elevation_row, field.numElevation() - 1);
     current = decision.candidates[rank_of[field.cellIndex(field.nearestColumn(current_->world_azimuth), row)]];
     current.position = field.viewpointAt(current_->world_azimuth, row, config_.preferred_distance);
-    current.transit = transit(field, current.position, vehicle);
     current.status = check(current.position, subjectRoot(field), grid, esdf);
     if (current.status != ViewpointStatus::kValid) {
       decision.reason = std::string("the current view became ") + toString(current.status);
     } else if (best_valid->cell == current.cell) {
       chosen = &current;
       decision.reason = "keeping the current view";
-    } else if (current_->fallback && best_valid->score() < current.score()) {
+    } else if (current_->fallback && best_valid->error < current.error) {
       decision.reason = "a better view is valid again";
-    } else if (best_valid->score() < current.score() - config_.switch_gain) {
+    } else if (best_valid->error < current.error - config_.switch_gain) {
       decision.reason = "a clearly better view";
     } else {
       chosen = &current;
       decision.reason = "keeping the current view (hysteresis)";
     }
   }
-  if (chosen->cell != decision.candidates.front().cell) {
+  if (chosen->cell != ranking.front()) {
     const ViewpointCandidate& best = decision.candidates.front();
     decision.reason += std::string("; the best view is ") + toString(best.status);
   }

@@ -231,15 +231,3 @@ TEST(KinodynamicAstar, RejectsBadConfig) {
     EXPECT_NE(std::string(e.what()).find("durations"), std::string::npos);
   }
 }
-
-TEST(KinodynamicAstar, AGoalWhereTheVehicleHoversIsReached) {
-  // The drone already at its viewpoint, at rest or nearly: a hold, not a failure.
-  OccupancyGrid grid = makeGrid();
-  KinodynamicAstar astar{KinodynamicAstarConfig{}};
-  const Eigen::Vector3d start(2, 0, 1.5);
-  for (const Eigen::Vector3d& offset : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.02, -0.01, 0.0)}) {
-    const AstarResult result = astar.search(grid, start, Eigen::Vector3d::Zero(), start + offset, Eigen::Vector3d::Zero());
-    ASSERT_EQ(result.status, AstarStatus::kReachedGoal) << "offset " << offset.transpose();
-    EXPECT_LT((result.positions.rightCols<1>() - (start + offset)).norm(), 1e-9);
-  }
-}

@@ -1,12 +1,7 @@
 #pragma once
 // Chooses where the drone should look at the subject from: the hemisphere cell with the lowest
-// score whose viewpoint is safe, has a clear line of sight to the subject and can be reached; else
-// the next one, and so on. The score is the predicted error plus a transit cost for the angle around
-// the subject between the drone and the view beyond a free angle: a view across the subject is
-// reached only through the views in between (behind the subject, for one on the far side), and the
-// field is often nearly mirror-symmetric, so of two views almost alike the one on the drone's side is
-// taken. Within the free angle the error alone counts: there the drone's own view would win by the
-// cost alone, and the field's bias towards the view it was predicted from would only be reinforced. A viewpoint in space the camera has not observed is not
+// predicted error whose viewpoint is safe, has a clear line of sight to the subject and can be
+// reached; else the next one, and so on. A viewpoint in space the camera has not observed is not
 // refused: it is approached, and the trajectory planner flies only as far as it can stop before that
 // space (observed_space.h). Refusing it would send the drone to the only views a camera aimed at the
 // person has observed, those beyond the person, behind them. Hysteresis keeps the choice unless
@@ -16,7 +11,6 @@
 
 #include <Eigen/Core>
 
-#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,12 +29,7 @@ struct ViewpointSelectorConfig {
   double collision_margin = 0.6;     // m: minimum ESDF distance at a viewpoint
   double min_height = 0.8;           // m: viewpoints lower than this are unreachable
   double max_height = 3.5;
-  double switch_gain = 0.05;         // score a valid view must beat the current one by to take over
-  // Score per radian of the angle, seen from the field's centre, between the drone and a view beyond
-  // transit_free_angle: a view on the far side (a half turn, about 6 s of flight at 4 m) must be
-  // better by about 0.05.
-  double transit_cost = 0.02;
-  double transit_free_angle = M_PI / 4;  // rad
+  double switch_gain = 0.05;         // error a valid view must beat the current one by to take over
   void validate() const;
 };
 
@@ -50,32 +39,28 @@ const char* toString(ViewpointStatus status);
 struct ViewpointCandidate {
   int cell = -1;
   double error = 1.0;
-  double transit = 0.0;  // transit_cost times the angle from the drone beyond the free angle (0 without a drone)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   ViewpointStatus status = ViewpointStatus::kUnreachable;
-  double score() const { return error + transit; }
 };
 
 struct ViewpointDecision {
   std::optional<ViewpointCandidate> chosen;       // empty: no valid viewpoint at all
   std::optional<ViewpointCandidate> second_best;  // the best valid alternative to the chosen one
-  int rank = -1;       // position of the chosen cell in the ranking by score (0 = best)
+  int rank = -1;       // position of the chosen cell in the field's ranking by error (0 = best)
   std::string reason;  // why this one, for rviz and logs
-  std::vector<ViewpointCandidate> candidates;  // every cell, ranked by score
+  std::vector<ViewpointCandidate> candidates;  // every cell, ranked by error
 };
 
 class ViewpointSelector {
  public:
   explicit ViewpointSelector(const ViewpointSelectorConfig& config = {});
 
-  // vehicle: the drone's position, for the transit cost (none: every view scores its error alone).
-  ViewpointDecision select(const PerceptionField& field, const mapping::OccupancyGrid& grid, const mapping::EsdfMap& esdf,
-                           const std::optional<Eigen::Vector3d>& vehicle = std::nullopt);
+  ViewpointDecision select(const PerceptionField& field, const mapping::OccupancyGrid& grid, const mapping::EsdfMap& esdf);
   // Forgets the current choice (a new subject, a reset).
   void reset() { current_.reset(); }
 
   ViewpointCandidate evaluate(const PerceptionField& field, int cell, const mapping::OccupancyGrid& grid,
-                              const mapping::EsdfMap& esdf, const std::optional<Eigen::Vector3d>& vehicle = std::nullopt) const;
+                              const mapping::EsdfMap& esdf) const;
   // Whether a viewpoint is usable for watching a subject whose root is at `subject`.
   ViewpointStatus check(const Eigen::Vector3d& viewpoint, const Eigen::Vector3d& subject,
                         const mapping::OccupancyGrid& grid, const mapping::EsdfMap& esdf) const;
@@ -86,8 +71,6 @@ class ViewpointSelector {
   }
 
  private:
-  double transit(const PerceptionField& field, const Eigen::Vector3d& viewpoint,
-                 const std::optional<Eigen::Vector3d>& vehicle) const;
   bool lineOfSightClear(const Eigen::Vector3d& from, const Eigen::Vector3d& subject, const mapping::OccupancyGrid& grid) const;
 
   // The current choice, kept in world terms: fields arrive with different camera bearings.
