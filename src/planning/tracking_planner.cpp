@@ -149,7 +149,7 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     last_field_.emplace(field->num_azimuth, field->elevations, field->errors,
                         predicted + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height), field->camera_bearing,
                         config_.field);
-    plan.decision = selector_.select(*last_field_, map.grid, map.esdf);
+    plan.decision = selector_.select(*last_field_, map.grid, map.esdf, subject.heading);
     if (plan.decision->chosen) {
       plan.goal = plan.decision->chosen->position;
       plan.goal_reason = plan.decision->reason;

@@ -62,7 +62,7 @@ ViewpointStatus ViewpointSelector::check(const Eigen::Vector3d& viewpoint, const
 }
 
 ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const mapping::OccupancyGrid& grid,
-                                            const mapping::EsdfMap& esdf) {
+                                            const mapping::EsdfMap& esdf, double subject_heading) {
   ViewpointDecision decision;
   const std::vector<int> ranking = field.cellsByError();
   std::vector<int> rank_of(ranking.size());
@@ -83,16 +83,17 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
   }
 
   const ViewpointCandidate* chosen = best_valid;
-  // The current view stays where it was chosen, in world terms: each field's cells turn with the
-  // camera's bearing, and re-placing the kept view on the nearest cell of every new field would carry
-  // it along with the drone flying towards it.
+  // The current view stays where it was chosen relative to the subject's heading: each field's cells
+  // turn with the camera's bearing, and re-placing the kept view on the nearest cell of every new
+  // field would carry it along with the drone flying towards it.
   ViewpointCandidate current;
   if (!current_) {
     decision.reason = "first choice";
   } else {
     const int row = std::min(current_->elevation_row, field.numElevation() - 1);
-    current = decision.candidates[rank_of[field.cellIndex(field.nearestColumn(current_->world_azimuth), row)]];
-    current.position = field.viewpointAt(current_->world_azimuth, row, config_.preferred_distance);
+    const double world_azimuth = subject_heading + current_->azimuth_from_heading;
+    current = decision.candidates[rank_of[field.cellIndex(field.nearestColumn(world_azimuth), row)]];
+    current.position = field.viewpointAt(world_azimuth, row, config_.preferred_distance);
     current.status = check(current.position, subjectRoot(field), grid, esdf);
     if (current.status != ViewpointStatus::kValid) {
       decision.reason = std::string("the current view became ") + toString(current.status);
@@ -127,9 +128,10 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
     const ViewpointStatus status = decision.candidates[r].status;
     better_invalid |= status == ViewpointStatus::kInCollision || status == ViewpointStatus::kOccluded;
   }
-  const double world_azimuth =
-      chosen == &current ? current_->world_azimuth : field.worldAzimuth(field.azimuthColumn(chosen->cell));
-  current_ = Choice{world_azimuth, field.elevationRow(chosen->cell), better_invalid};
+  const double azimuth_from_heading = chosen == &current
+                                          ? current_->azimuth_from_heading
+                                          : field.worldAzimuth(field.azimuthColumn(chosen->cell)) - subject_heading;
+  current_ = Choice{azimuth_from_heading, field.elevationRow(chosen->cell), better_invalid};
   return decision;
 }
 

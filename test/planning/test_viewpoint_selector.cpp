@@ -182,3 +182,18 @@ TEST(ViewpointSelector, RejectsViewpointsInCollisionOrOutOfReach) {
   EXPECT_EQ(none.candidates.front().status, ViewpointStatus::kUnreachable);
   EXPECT_NE(none.reason.find("no valid viewpoint"), std::string::npos);
 }
+
+TEST(ViewpointSelector, TheKeptViewTurnsWithTheSubject) {
+  // Chosen at +y while the subject faces +x (90 deg to their left); they turn round to face -x: the
+  // kept view is still on their left, now at -y, although the field says -y only slightly better.
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  const auto first = selector.select(field(0.10f, 0.12f), world.grid, world.esdf, 0.0);
+  ASSERT_EQ(first.chosen->cell, kBestColumn);
+  const auto turned = selector.select(field(0.10f, 0.09f), world.grid, world.esdf, M_PI);
+  ASSERT_TRUE(turned.chosen);
+  EXPECT_EQ(turned.chosen->cell, kSecondColumn) << turned.reason;
+  EXPECT_NEAR(turned.chosen->position.y(), -first.chosen->position.y(), 1e-9);
+  EXPECT_NE(turned.reason.find("keeping"), std::string::npos) << turned.reason;
+}

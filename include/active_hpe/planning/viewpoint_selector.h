@@ -5,7 +5,8 @@
 // refused: it is approached, and the trajectory planner flies only as far as it can stop before that
 // space (observed_space.h). Refusing it would send the drone to the only views a camera aimed at the
 // person has observed, those beyond the person, behind them. Hysteresis keeps the choice unless
-// another valid view is clearly better or the current one becomes invalid, and a fallback choice
+// another valid view is clearly better or the current one becomes invalid (the kept view turns with
+// the subject's heading), and a fallback choice
 // (made because better views were in collision or occluded) returns to the better view as soon as it
 // is valid again. Every decision says why it was taken.
 
@@ -55,7 +56,9 @@ class ViewpointSelector {
  public:
   explicit ViewpointSelector(const ViewpointSelectorConfig& config = {});
 
-  ViewpointDecision select(const PerceptionField& field, const mapping::OccupancyGrid& grid, const mapping::EsdfMap& esdf);
+  // subject_heading: the world yaw the subject faces; the current view is kept relative to it.
+  ViewpointDecision select(const PerceptionField& field, const mapping::OccupancyGrid& grid, const mapping::EsdfMap& esdf,
+                           double subject_heading = 0.0);
   // Forgets the current choice (a new subject, a reset).
   void reset() { current_.reset(); }
 
@@ -73,9 +76,10 @@ class ViewpointSelector {
  private:
   bool lineOfSightClear(const Eigen::Vector3d& from, const Eigen::Vector3d& subject, const mapping::OccupancyGrid& grid) const;
 
-  // The current choice, kept in world terms: fields arrive with different camera bearings.
+  // The current choice, kept relative to the subject's heading: fields arrive with different camera
+  // bearings, and a subject who turns round turns the view with them, as the fixed views turn.
   struct Choice {
-    double world_azimuth;
+    double azimuth_from_heading;
     int elevation_row;
     bool fallback;  // chosen while a better-ranked view was in collision or occluded
   };
