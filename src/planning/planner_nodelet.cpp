@@ -180,7 +180,9 @@ class PlannerNodelet : public nodelet::Nodelet {
       trajectory.id = ++trajectory_id_;
       publishTrajectory(trajectory, now);
     } else {
-      NODELET_WARN_THROTTLE(2.0, "PlannerNodelet: no trajectory (%s; goal: %s)", toString(plan.path.status),
+      const bool front_end_failed = plan.goal && plan.path.status == PlanStatus::kFrontEndFailed;
+      NODELET_WARN_THROTTLE(2.0, "PlannerNodelet: no trajectory (%s%s%s; goal: %s)", toString(plan.path.status),
+                            front_end_failed ? ": " : "", front_end_failed ? toString(plan.path.front_end_status) : "",
                             plan.goal_reason.c_str());
     }
     publishDiagnostics(plan, start, now, trigger);

@@ -7,6 +7,7 @@
 #include "active_hpe/common/angles.h"
 #include "active_hpe/common/thread_cpu_clock.h"
 #include "active_hpe/planning/esdf_distance_field.h"
+#include "active_hpe/planning/observed_space.h"
 
 namespace active_hpe::planning {
 namespace {
@@ -186,6 +187,8 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     }
     problem.goal_position = *waypoint;
   }
+  if (config_.trajectory.observed_space.enabled)
+    problem.goal_position = observedApproach(vehicle.position, problem.goal_position, map.grid);
   std::optional<SubjectKeepOut> keep_out;
   if (config_.subject_keep_out > 0.0) keep_out.emplace(subject.predict(time), predicted, config_.subject_keep_out);
   problem.subject = keep_out ? &*keep_out : nullptr;
@@ -223,6 +226,22 @@ std::optional<Eigen::Vector3d> TrackingPlanner::waypointTowards(const Eigen::Vec
       return p;
   }
   return std::nullopt;
+}
+
+Eigen::Vector3d TrackingPlanner::observedApproach(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
+                                                  const mapping::OccupancyGrid& grid) const {
+  // Near the start the front end keeps to observed space, and a goal there that the camera has not
+  // seen (a view above the drone, which a level depth camera never sees) is refused outright: the
+  // last observed point of the straight line towards it is as close as the drone can commit to.
+  const Eigen::Vector3d line = goal - from;
+  if (line.norm() > config_.trajectory.front_end.observed_radius || line.norm() < 1e-9) return goal;
+  const Eigen::Vector3d direction = line.normalized();
+  const double step = 0.5 * grid.resolution();
+  for (double s = line.norm(); s > 0.0; s -= step) {
+    const Eigen::Vector3d p = from + s * direction;
+    if (!grid.isInflatedOccupied(p) && isObserved(grid, p, direction, from, config_.trajectory.observed_space)) return p;
+  }
+  return from;
 }
 
 void TrackingPlanner::addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject,

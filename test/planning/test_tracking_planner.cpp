@@ -283,3 +283,26 @@ TEST(TrackingPlanner, TheBodyFacesWhereItFliesAndTheSubjectWhenItStops) {
   const Eigen::Vector3d end = trajectory.position.evaluate(trajectory.position.duration());
   EXPECT_NEAR(std::remainder(yawAtEnd(trajectory) - std::atan2(-end.y(), -end.x()), 2 * M_PI), 0.0, 0.1);
 }
+
+TEST(TrackingPlanner, WithObservedSpaceAnUnseenViewJustAboveTheDroneIsApproachedNotRefused) {
+  // The chosen view (+y, 20 deg up) is 0.9 m above the drone, in space the camera has not seen: the
+  // front end, which keeps to observed space near the start, would refuse it as a goal; the plan
+  // ends at the last observed point below it instead.
+  TrackingPlannerConfig config;
+  config.trajectory.observed_space.enabled = true;
+  const double distance = config.viewpoints.preferred_distance, elevation = 20.0 * M_PI / 180.0;
+  const Eigen::Vector3d view(0.0, distance * std::cos(elevation), 1.0 + distance * std::sin(elevation));
+  const MapSnapshot map = makeObservedMap(view, 0.5);
+  TrackingPlanner planner(config);
+  VehicleState vehicle;
+  vehicle.position = view - Eigen::Vector3d(0.0, 0.0, 0.9);
+  const FieldObservation field = goodAtPlus90(10.0);
+  const TrackingPlan plan = planner.plan(10.1, vehicle, SubjectState{}, &field, map);
+  ASSERT_TRUE(plan.decision && plan.decision->chosen) << plan.goal_reason;
+  EXPECT_LT((plan.decision->chosen->position - view).norm(), 1e-6);
+  ASSERT_TRUE(plan.ok()) << toString(plan.path.status) << " / " << toString(plan.path.front_end_status);
+  const UniformBspline& position = plan.trajectory->position;
+  const Eigen::Vector3d end = position.evaluate(position.duration());
+  EXPECT_FALSE(map.grid.isUnknown(end));
+  EXPECT_LT((end - view).norm(), 0.9 + 1e-6);
+}

@@ -107,6 +107,9 @@ class TrackingPlanner {
   // A goal beyond the local map is approached through a free point near the window's edge.
   std::optional<Eigen::Vector3d> waypointTowards(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
                                                  const mapping::MapSnapshot& map) const;
+  // The goal, or with observed space the nearest point towards it that the front end may end at.
+  Eigen::Vector3d observedApproach(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
+                                   const mapping::OccupancyGrid& grid) const;
   void addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject, Trajectory* trajectory) const;
   void rebuildPlanners();
 
