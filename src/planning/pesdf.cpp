@@ -48,26 +48,38 @@ void PEsdf::rebuild(const mapping::EsdfMap& esdf, const PerceptionField& field) 
     }
   }
   box_ = VoxelBox{esdf.resolution(), lo, hi - lo};
-  values_.resize(static_cast<size_t>(box_.cells.prod()));
-  for (int x = 0; x < box_.cells.x(); ++x)
-    for (int y = 0; y < box_.cells.y(); ++y) {
-      const Eigen::Vector3d column = box_.cellCentre(x, y, 0) - field.centre();
-      const double azimuth = std::atan2(column.y(), column.x()), horizontal = column.head<2>().norm();
-      for (int z = 0; z < box_.cells.z(); ++z) {
-        const double distance = esdf.cellDistance(box_.origin + Eigen::Vector3i(x, y, z));
-        const double error = field.errorAtOffset(azimuth, horizontal, column.z() + z * box_.resolution);
-        values_[box_.index(x, y, z)] =
-            static_cast<float>(mergePerceptionAndDistance(error, distance, config_, nullptr, nullptr));
-      }
-    }
+  esdf_ = &esdf;
+  field_ = field;
+  const size_t cells = static_cast<size_t>(box_.cells.prod());
+  if (values_.size() != cells) {
+    values_.assign(cells, 0.0f);
+    stamps_.assign(cells, 0);
+  }
+  if (++generation_ == 0) {  // wrapped: forget every stamp for real once every 2^32 rebuilds
+    std::fill(stamps_.begin(), stamps_.end(), 0);
+    generation_ = 1;
+  }
+  computed_cells_ = 0;
+}
+
+float PEsdf::cellValue(int x, int y, int z) const {
+  const size_t index = box_.index(x, y, z);
+  if (stamps_[index] == generation_) return values_[index];
+  const Eigen::Vector3d offset = box_.cellCentre(x, y, z) - field_->centre();
+  const double distance = esdf_->cellDistance(box_.origin + Eigen::Vector3i(x, y, z));
+  const double error = field_->errorAtOffset(std::atan2(offset.y(), offset.x()), offset.head<2>().norm(), offset.z());
+  values_[index] = static_cast<float>(mergePerceptionAndDistance(error, distance, config_, nullptr, nullptr));
+  stamps_[index] = generation_;
+  ++computed_cells_;
+  return values_[index];
 }
 
 double PEsdf::valueWithGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
-  if (values_.empty() || !p.allFinite()) {
+  if (!field_ || !p.allFinite()) {
     if (gradient) gradient->setZero();
     return config_.rho;
   }
-  return interpolateTrilinear(box_, p, [this](int x, int y, int z) { return values_[box_.index(x, y, z)]; }, gradient);
+  return interpolateTrilinear(box_, p, [this](int x, int y, int z) { return cellValue(x, y, z); }, gradient);
 }
 
 double PoseCost::valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {

@@ -83,7 +83,6 @@ void TrackingPlanner::rebuildPlanners() {
   trajectory_planner_ = TrajectoryPlanner(config_.trajectory);
   selector_ = ViewpointSelector(config_.viewpoints);
   pesdf_ = PEsdf(config_.pesdf);
-  pesdf_field_stamp_ = -1.0;
 }
 
 void TrackingPlanner::setMode(ViewMode mode) {
@@ -154,11 +153,7 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     if (plan.decision->chosen) {
       plan.goal = plan.decision->chosen->position;
       plan.goal_reason = plan.decision->reason;
-      if (field->stamp != pesdf_field_stamp_ || map.sequence != pesdf_map_sequence_) {
-        pesdf_.rebuild(map.esdf, *last_field_);
-        pesdf_field_stamp_ = field->stamp;
-        pesdf_map_sequence_ = map.sequence;
-      }
+      pesdf_.rebuild(map.esdf, *last_field_);  // lazy: costs only the cells this plan reads
       active_cost.emplace(pesdf_);
       pose_cost = &*active_cost;
     } else {

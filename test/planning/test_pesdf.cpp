@@ -184,3 +184,27 @@ TEST(PEsdf, IsComputedOnlyWithinTheFieldsReachOfALargeWindow) {
   const Eigen::Vector3d edge(field.centre().x() + reach - 0.5 * box.resolution, 0.5, 1.5);
   EXPECT_NEAR(pesdf.value(edge + Eigen::Vector3d(3.0, 0.0, 0.0)), pesdf.value(edge), 1e-9);
 }
+
+TEST(PEsdf, ComputesOnlyTheCellsItIsAskedForAndForgetsThemOnRebuild) {
+  Scene scene;
+  std::mt19937 rng(7);
+  const PerceptionField field = randomField(&rng);
+  PEsdf pesdf;
+  pesdf.rebuild(scene.esdf, field);
+  EXPECT_EQ(pesdf.computedCells(), 0);
+  const Eigen::Vector3d p(1.23, -0.77, 1.41);
+  const double first = pesdf.value(p);
+  EXPECT_EQ(pesdf.computedCells(), 8);  // the trilinear corners
+  EXPECT_EQ(pesdf.value(p), first);
+  EXPECT_EQ(pesdf.computedCells(), 8);  // kept
+  // A new field: the old values must not survive.
+  std::vector<float> errors(24 * 3, 0.95f);
+  const PerceptionField poor(24, kElevations, errors, field.centre(), 0.0);
+  pesdf.rebuild(scene.esdf, poor);
+  EXPECT_EQ(pesdf.computedCells(), 0);
+  const double expected = mergePerceptionAndDistance(poor.error(pesdf.box().cellCentre(0, 0, 0)),
+                                                     scene.esdf.cellDistance(pesdf.box().origin), pesdf.config(),
+                                                     nullptr, nullptr);
+  EXPECT_NEAR(pesdf.value(pesdf.box().cellCentre(0, 0, 0)), expected, 1e-5);
+  EXPECT_LT(pesdf.value(p), first + 1e-9);  // a worse view everywhere: Xi is lower
+}

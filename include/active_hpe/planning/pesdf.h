@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "active_hpe/common/trilinear.h"
@@ -37,11 +39,14 @@ class PEsdf {
   explicit PEsdf(const PEsdfConfig& config = {});
 
   const PEsdfConfig& config() const { return config_; }
-  bool empty() const { return values_.empty(); }
+  bool empty() const { return !field_; }
 
-  // Recomputes Xi at the centre of every cell of the ESDF's window that lies within the field's
-  // reach, max_distance + rho horizontally from its centre: farther out the viewing band is far
-  // behind and the nearest computed value stands in (a large mapping window costs no more).
+  // Xi over the cells of the ESDF's window that lie within the field's reach, max_distance + rho
+  // horizontally from its centre: farther out the viewing band is far behind and the nearest value
+  // stands in (a large mapping window costs no more). A cell's value is computed when first asked
+  // for and kept until the next rebuild: the optimizer reads a few thousand cells along one
+  // trajectory of the hundreds of thousands in the box, and the field changes with every frame.
+  // `esdf` must outlive every query until the next rebuild; the field is copied.
   void rebuild(const mapping::EsdfMap& esdf, const PerceptionField& field);
 
   // Trilinear between cell centres; the nearest window value outside the window. Empty: rho, no slope.
@@ -49,11 +54,21 @@ class PEsdf {
   double valueWithGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const;
 
   const VoxelBox& box() const { return box_; }
+  // Cells computed since the last rebuild (for diagnostics and tests).
+  int computedCells() const { return computed_cells_; }
 
  private:
+  float cellValue(int x, int y, int z) const;
+
   PEsdfConfig config_;
   VoxelBox box_;
-  std::vector<float> values_;
+  const mapping::EsdfMap* esdf_ = nullptr;
+  std::optional<PerceptionField> field_;
+  // A cell holds a value of this rebuild when its stamp equals generation_ (no clearing between rebuilds).
+  mutable std::vector<float> values_;
+  mutable std::vector<std::uint32_t> stamps_;
+  std::uint32_t generation_ = 0;
+  mutable int computed_cells_ = 0;
 };
 
 // J_pose's summand: c(Xi(p)) with c the paper's penalty at threshold rho, as a pluggable field cost

@@ -96,7 +96,8 @@ class TrackingPlanner {
   TrackingPlan plan(double time, const VehicleState& vehicle, const SubjectState& subject,
                     const FieldObservation* field, const mapping::MapSnapshot& map);
 
-  // The P-ESDF of the last active plan (for rviz).
+  // The P-ESDF of the last active plan (for rviz), over the map that plan was given: valid while that
+  // map snapshot lives.
   const PEsdf& pesdf() const { return pesdf_; }
   // The field of the last active plan, placed at the predicted subject.
   const std::optional<PerceptionField>& lastField() const { return last_field_; }
@@ -118,8 +119,6 @@ class TrackingPlanner {
   ViewpointSelector selector_;
   PEsdf pesdf_;
   std::optional<PerceptionField> last_field_;
-  double pesdf_field_stamp_ = -1.0;
-  std::uint64_t pesdf_map_sequence_ = 0;
 };
 
 }  // namespace active_hpe::planning
