@@ -19,7 +19,12 @@ clock:
   max_steps_per_tick: 200
   lockstep: false         # true: sim time holds at each camera frame until /sim/frame_ack
   camera_rate: 15.0       # Hz of the camera frames lockstep holds at
-  ack_timeout: 1.0        # wall s
+  # Lockstep: the nodes whose acknowledgement (/sim/frame_ack, frame_id = the node's name) every frame
+  # waits for; time 0 waits for each to say it is ready (an acknowledgement stamped 0).
+  acknowledgers: [/hpe_node]
+  await_commands: false   # lockstep: every odometry step waits for the position command stamped with it
+  ack_timeout: 1.0        # wall s a frame or a command is waited for
+  startup_timeout: 120.0  # wall s time 0 is held for the acknowledgers to be ready
 
 quadrotor:                # a 1 kg, 0.52 m quadrotor (kr_mav's so3 simulator defaults)
   mass: 0.98

@@ -3,8 +3,9 @@
      recorder. It only includes the component launch files.
        roslaunch active_hpe world.launch world:=large_scale mode:=active lockstep:=true rviz:=true
      Wrappers with each world's scenario: open.launch, large_scale.launch, dense.launch.
-     lockstep:=true makes sim time wait at every camera frame until hpe_node has handled it
-     (/sim/frame_ack), so the loop behaves the same however slow the machine is. -->
+     lockstep:=true (config/lockstep.yaml) makes sim time wait at every camera frame until the camera,
+     hpe_node, mapping and the planner have handled it (/sim/frame_ack) and every odometry step for its
+     position command, so the loop gives the same result however slow or loaded the machine is. -->
 <launch>
   <arg name="world" default="open" doc="open | large_scale | dense"/>
   <arg name="world_dir" default="$(find active_hpe)/config/worlds/$(arg world)"
@@ -41,10 +42,7 @@
     <arg name="depth_noise" value="$(arg depth_noise)"/>
     <arg name="seed" value="$(arg seed)"/>
   </include>
-  <!-- frame_ack: the acknowledgement that releases the simulator's clock in lockstep. -->
-  <include file="$(find active_hpe)/launch/hpe.launch">
-    <arg name="frame_ack" value="$(arg lockstep)"/>
-  </include>
+  <include file="$(find active_hpe)/launch/hpe.launch"/>
 
   <include file="$(find active_hpe)/launch/mapping.launch">
     <arg name="prior_map" value="$(arg world_dir)/world.bt" if="$(arg prior_map)"/>
@@ -54,6 +52,7 @@
   </include>
   <!-- From depth alone (the default, as a vehicle flies): the online profile wins over the nodes' own files. -->
   <rosparam command="load" file="$(find active_hpe)/config/online_map.yaml" unless="$(arg prior_map)"/>
+  <rosparam command="load" file="$(find active_hpe)/config/lockstep.yaml" if="$(arg lockstep)"/>
 
   <node pkg="active_hpe" type="metrics_node" name="metrics_node" output="screen">
     <remap from="~ground_truth" to="/camera/gt_keypoints"/>

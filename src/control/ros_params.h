@@ -13,6 +13,9 @@ namespace active_hpe::control {
 struct TrajServerNodeConfig {
   TrajectoryServerConfig server;
   std::string frame_id = "world";  // of the position commands
+  // false: a command at every 1 / command_rate of sim time; true: one for every ~odom message, stamped
+  // with it (the simulator's lockstep awaits it, as PX4's lockstep awaits its controller's output).
+  bool command_on_odometry = false;
 };
 
 inline TrajServerNodeConfig trajServerNodeConfigFromRos(ParamReader& p) {
@@ -22,6 +25,7 @@ inline TrajServerNodeConfig trajServerNodeConfigFromRos(ParamReader& p) {
   p.read("command_rate", config.server.command_rate);
   config.server.validate();  // throws std::invalid_argument naming the field (= the parameter)
   p.read("frame_id", config.frame_id);
+  p.read("command_on_odometry", config.command_on_odometry);
   return config;
 }
 

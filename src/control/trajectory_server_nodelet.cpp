@@ -1,13 +1,17 @@
-// TrajServerNodelet: active_hpe/Bspline + heartbeat -> active_hpe/PositionCommand at a fixed rate.
-//   in:  ~bspline (active_hpe/Bspline), ~heartbeat (std_msgs/Empty)
-//   out: ~position_cmd (active_hpe/PositionCommand)
+// TrajServerNodelet: active_hpe/Bspline + heartbeat -> active_hpe/PositionCommand at a fixed rate of
+// sim time, or (~command_on_odometry) one for every odometry message, stamped with it.
+//   in:  ~bspline (active_hpe/Bspline), ~heartbeat (std_msgs/Empty), ~odom (nav_msgs/Odometry, only
+//        with ~command_on_odometry)
+//   out: ~position_cmd (active_hpe/PositionCommand; status EMPTY before the first trajectory when
+//        commanding on odometry, so that every odometry message has its answer)
+#include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 
+#include <limits>
 #include <memory>
-#include <mutex>
 
 #include "active_hpe/PositionCommand.h"
 #include "active_hpe/planning/bspline_msg.h"
@@ -19,7 +23,9 @@ namespace active_hpe::control {
 class TrajServerNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
-    ros::NodeHandle& nh = getMTPrivateNodeHandle();
+    // Single-threaded: callbacks run in arrival order, so a trajectory published before an odometry
+    // message that it must answer has been taken by then.
+    ros::NodeHandle& nh = getPrivateNodeHandle();
     TrajServerNodeConfig config;
     try {
       ParamReader params(nh);
@@ -34,7 +40,11 @@ class TrajServerNodelet : public nodelet::Nodelet {
     command_pub_ = nh.advertise<active_hpe::PositionCommand>("position_cmd", 10);
     bspline_sub_ = nh.subscribe("bspline", 10, &TrajServerNodelet::onBspline, this);
     heartbeat_sub_ = nh.subscribe("heartbeat", 10, &TrajServerNodelet::onHeartbeat, this);
-    timer_ = nh.createTimer(ros::Duration(1.0 / config.server.command_rate), &TrajServerNodelet::onTimer, this);
+    if (config.command_on_odometry) {
+      odom_sub_ = nh.subscribe("odom", 10, &TrajServerNodelet::onOdometry, this, ros::TransportHints().tcpNoDelay());
+    } else {
+      timer_ = nh.createTimer(ros::Duration(1.0 / config.server.command_rate), &TrajServerNodelet::onTimer, this);
+    }
   }
 
   void onBspline(const active_hpe::Bspline::ConstPtr& msg) {
@@ -44,29 +54,36 @@ class TrajServerNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(2.0, "TrajServerNodelet: dropping Bspline %ld: %s", static_cast<long>(msg->trajectory_id), reason.c_str());
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
     if (!server_->setTrajectory(std::move(*trajectory), &reason))
       NODELET_WARN_THROTTLE(2.0, "TrajServerNodelet: ignoring Bspline: %s", reason.c_str());
   }
 
-  void onHeartbeat(const std_msgs::Empty::ConstPtr&) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    server_->onHeartbeat(ros::Time::now().toSec());
-  }
+  void onHeartbeat(const std_msgs::Empty::ConstPtr&) { server_->onHeartbeat(ros::Time::now().toSec()); }
 
-  void onTimer(const ros::TimerEvent&) {
-    const ros::Time now = ros::Time::now();
-    std::optional<Command> command;
-    TrajectoryStatus previous;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      previous = server_->status();
-      command = server_->commandAt(now.toSec());
+  void onTimer(const ros::TimerEvent&) { publishCommand(ros::Time::now(), false); }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) { publishCommand(msg->header.stamp, true); }
+
+  // always: publish even with nothing to follow (status EMPTY), as the answer to an odometry message.
+  void publishCommand(const ros::Time& time, bool always) {
+    const TrajectoryStatus previous = server_->status();
+    const std::optional<Command> command = server_->commandAt(time.toSec());
+    if (!command) {
+      if (always) command_pub_.publish(emptyMsg(time));
+      return;
     }
-    if (!command) return;
     if (command->status == TrajectoryStatus::kHold && previous != TrajectoryStatus::kHold)
       NODELET_WARN("TrajServerNodelet: planner heartbeat lost, holding position");
-    command_pub_.publish(toMsg(*command, now));
+    command_pub_.publish(toMsg(*command, time));
+  }
+
+  active_hpe::PositionCommand emptyMsg(const ros::Time& stamp) const {
+    active_hpe::PositionCommand msg;
+    msg.header.stamp = stamp;
+    msg.header.frame_id = frame_id_;
+    msg.gimbal_pitch = std::numeric_limits<double>::quiet_NaN();
+    msg.trajectory_status = active_hpe::PositionCommand::TRAJECTORY_STATUS_EMPTY;
+    return msg;
   }
 
   active_hpe::PositionCommand toMsg(const Command& command, const ros::Time& stamp) const {
@@ -97,9 +114,8 @@ class TrajServerNodelet : public nodelet::Nodelet {
 
   std::string frame_id_;
   std::unique_ptr<TrajectoryServer> server_;
-  std::mutex mutex_;
   ros::Publisher command_pub_;
-  ros::Subscriber bspline_sub_, heartbeat_sub_;
+  ros::Subscriber bspline_sub_, heartbeat_sub_, odom_sub_;
   ros::Timer timer_;
 };
 

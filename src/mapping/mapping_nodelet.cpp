@@ -30,6 +30,7 @@
 #include "active_hpe/common/pinhole_camera.h"
 #include "active_hpe/mapping/map_snapshot.h"
 #include "active_hpe/mapping/octomap_io.h"
+#include "active_hpe/ros/frame_acknowledger.h"
 #include "ros_params.h"
 
 namespace active_hpe::mapping {
@@ -70,7 +71,10 @@ class MappingNodelet : public nodelet::Nodelet {
         [this](const sensor_msgs::ImageConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason) {
           NODELET_WARN_THROTTLE(5.0, "mapping: no transform %s -> %s at %.3f: depth image dropped",
                                 config_.world_frame.c_str(), msg->header.frame_id.c_str(), msg->header.stamp.toSec());
+          if (acknowledger_) acknowledger_->acknowledge(msg->header.stamp);
         });
+    if (config_.frame_ack)
+      acknowledger_.emplace(nh, getName(), [this] { return depth_sub_.getSubscriber().getNumPublishers() > 0; });
 
     occupied_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("occupied_voxels", 1);
     inflated_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("inflated_voxels", 1);
@@ -112,6 +116,13 @@ class MappingNodelet : public nodelet::Nodelet {
   }
 
   void depthCallback(const sensor_msgs::ImageConstPtr& msg) {
+    integrateDepth(msg);
+    // Also for a dropped image: in lockstep the simulator holds sim time until this arrives, and the
+    // planner (in this manager) plans a frame once the map has it.
+    if (acknowledger_) acknowledger_->acknowledge(msg->header.stamp);
+  }
+
+  void integrateDepth(const sensor_msgs::ImageConstPtr& msg) {
     std::optional<PinholeCamera> camera;
     {
       std::lock_guard<std::mutex> lock(camera_mutex_);
@@ -266,6 +277,7 @@ class MappingNodelet : public nodelet::Nodelet {
   ros::Publisher occupied_pub_, inflated_pub_, esdf_pub_;
   ros::ServiceServer save_service_;
   ros::Timer visualization_timer_;
+  std::optional<FrameAcknowledger> acknowledger_;
 };
 
 }  // namespace active_hpe::mapping

@@ -59,6 +59,7 @@ MappingNodeConfig readMappingParameters(ParamReader& params) {
   read(params, "world_frame", &c.world_frame);
   read(params, "map_name", &c.map_name);
   read(params, "visualization_rate", &c.visualization_rate);
+  read(params, "frame_ack", &c.frame_ack);
   read(params, "esdf_slice_height", &c.esdf_slice_height);
   read(params, "prior_map", &c.prior_map);
   read(params, "save_map_path", &c.save_map_path);

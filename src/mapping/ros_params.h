@@ -21,6 +21,7 @@ struct MappingNodeConfig {
   double esdf_slice_height = 1.0;            // m (world z) of the published ESDF slice
   std::string prior_map;                     // .bt loaded into the window as it moves; empty: none
   std::string save_map_path = "active_hpe_map.bt";  // where ~save_map writes (relative: ROS_HOME / cwd)
+  bool frame_ack = false;                    // acknowledge every depth frame on /sim/frame_ack (lockstep)
 };
 
 // Reads (through `params`, which records every key read: the nodelet then refuses any other key with

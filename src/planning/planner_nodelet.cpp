@@ -6,6 +6,9 @@
 //        ~diagnostics (diagnostic_msgs/DiagnosticArray), ~field_markers (MarkerArray),
 //        ~pesdf_slice (PointCloud2), ~trajectory_path (nav_msgs/Path)
 //   services: ~set_mode (active_hpe/SetMode), ~set_weights (active_hpe/SetWeights)
+// With ~frame_ack (the simulator's lockstep) it plans once per camera frame instead of on a timer:
+//   in:  /sim/frame_ack (std_msgs/Header: map_node's says the map has the frame)
+//   out: /sim/frame_ack, once the frame is planned
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -13,8 +16,10 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
+#include <std_msgs/Header.h>
 #include <tf2/utils.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -28,6 +33,7 @@
 #include "active_hpe/planning/planner_state_machine.h"
 #include "active_hpe/planning/tracking_planner.h"
 #include "active_hpe/planning/trajectory_execution.h"
+#include "active_hpe/ros/frame_acknowledger.h"
 #include "perception_markers.h"
 #include "ros_params.h"
 
@@ -59,6 +65,16 @@ class PlannerNodelet : public nodelet::Nodelet {
     field_sub_ = nh.subscribe("perception_field", 5, &PlannerNodelet::onField, this);
     mode_srv_ = nh.advertiseService("set_mode", &PlannerNodelet::onSetMode, this);
     weights_srv_ = nh.advertiseService("set_weights", &PlannerNodelet::onSetWeights, this);
+    if (node_config_.frame_ack) {
+      frame_ack_sub_ = nh.subscribe("/sim/frame_ack", 20, &PlannerNodelet::onFrameAck, this);
+      acknowledger_.emplace(nh, getName(), [this] {
+        return odom_sub_.getNumPublishers() > 0 && subject_sub_.getNumPublishers() > 0 &&
+               field_sub_.getNumPublishers() > 0;
+      });
+      NODELET_INFO("PlannerNodelet: mode %s, map '%s', planning every camera frame (lockstep)",
+                   toString(planner_->config().mode), node_config_.map_name.c_str());
+      return;
+    }
     replan_timer_ = nh.createTimer(ros::Duration(1.0 / node_config_.replan_rate), &PlannerNodelet::onReplanTimer, this);
     safety_timer_ = nh.createTimer(ros::Duration(1.0 / node_config_.safety_check_rate), &PlannerNodelet::onSafetyTimer, this);
     NODELET_INFO("PlannerNodelet: mode %s, map '%s', replanning at %.1f Hz", toString(planner_->config().mode),
@@ -79,6 +95,7 @@ class PlannerNodelet : public nodelet::Nodelet {
     }
     vehicle_ = state;
     odometry_stamp_ = msg->header.stamp.toSec();
+    planFrameWhenReady();
   }
 
   void onSubject(const active_hpe::HumanState::ConstPtr& msg) {
@@ -92,9 +109,16 @@ class PlannerNodelet : public nodelet::Nodelet {
       return;
     }
     subject_ = subject;
+    planFrameWhenReady();
   }
 
   void onField(const active_hpe::PerceptionField::ConstPtr& msg) {
+    takeField(msg);
+    noteFrame(&field_frame_, msg->header.stamp.toSec());
+    planFrameWhenReady();
+  }
+
+  void takeField(const active_hpe::PerceptionField::ConstPtr& msg) {
     if (!msg->valid) return;  // nothing seen: the last valid field keeps guiding until it is too old
     FieldObservation field;
     field.num_azimuth = static_cast<int>(msg->num_azimuth);
@@ -140,9 +164,48 @@ class PlannerNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  // ---- lockstep ----
+  void onFrameAck(const std_msgs::Header::ConstPtr& msg) {
+    if (msg->frame_id != node_config_.map_node) return;
+    noteFrame(&map_frame_, msg->stamp.toSec());
+    planFrameWhenReady();
+  }
+
+  // An input's newest frame time; one that goes back is a restarted simulator: the frames start again.
+  void noteFrame(double* latest, double stamp) {
+    if (stamp < *latest - kFrameTolerance) field_frame_ = map_frame_ = planned_frame_ = -1.0;
+    *latest = std::max(*latest, stamp);
+  }
+
+  // The newest frame whose field and map are in, once the odometry and the subject of its time are
+  // too: planned with exactly these inputs however the messages were ordered, so a run repeats.
+  void planFrameWhenReady() {
+    if (!acknowledger_) return;
+    const double frame = std::min(field_frame_, map_frame_);
+    if (frame <= planned_frame_ + kFrameTolerance) return;
+    if (!odometry_stamp_ || *odometry_stamp_ < frame - kFrameTolerance) return;
+    if (!subject_ || subject_->stamp < frame - kFrameTolerance) return;
+    planned_frame_ = frame;
+    const ros::Time now(frame);
+    // A new trajectory has passed the planner's own checks on this frame's map; without one, the
+    // executing trajectory must still be safe on it, or the vehicle holds.
+    if (!plan(now) && executing_ && fsm_->shouldPlan()) {
+      const auto map = mapping::MapRegistry::latest(node_config_.map_name);
+      if (map && !remainsSafe(*executing_, now.toSec(), *map, planner_->config().trajectory)) {
+        NODELET_WARN_THROTTLE(1.0, "PlannerNodelet: no new trajectory, and the one ahead comes closer than %.2f m "
+                              "to an obstacle or leaves the observed space: holding",
+                              planner_->config().trajectory.optimizer.min_clearance);
+        publishHold(now);
+      }
+    }
+    acknowledger_->acknowledge(now);
+  }
+
   // ---- planning ----
-  void onReplanTimer(const ros::TimerEvent&) {
-    const ros::Time now = ros::Time::now();
+  void onReplanTimer(const ros::TimerEvent&) { plan(ros::Time::now()); }
+
+  // True when it published a new trajectory.
+  bool plan(const ros::Time& now) {
     if (now < last_replan_tick_) forgetTheOldClock(now);
     last_replan_tick_ = now;
     publishHeartbeat();
@@ -154,7 +217,7 @@ class PlannerNodelet : public nodelet::Nodelet {
     if (fsm_->update(inputs)) onStateChange(now);
     // Hovering because the subject was lost: hold (published on entry) until it is back.
     const bool subject_fresh = inputs.subject_age && *inputs.subject_age <= fsm_config_.subject_timeout;
-    if (fsm_->shouldPlan() && map && subject_fresh) replan(now, *map, "timer");
+    return fsm_->shouldPlan() && map && subject_fresh && replan(now, *map, acknowledger_ ? "frame" : "timer");
   }
 
   // Sim time jumped back (a restarted simulator): the inputs' stamps and the executing trajectory belong
@@ -170,7 +233,8 @@ class PlannerNodelet : public nodelet::Nodelet {
   }
 
   // trigger: which check asked for it (diagnostics).
-  void replan(const ros::Time& now, const mapping::MapSnapshot& map, const char* trigger) {
+  // True when it published a new trajectory.
+  bool replan(const ros::Time& now, const mapping::MapSnapshot& map, const char* trigger) {
     const double start_time = now.toSec() + node_config_.replan_latency;
     const VehicleState start = startState(start_time);
     const TrackingPlan plan = planner_->plan(start_time, start, *subject_, field_ ? &*field_ : nullptr, map);
@@ -187,6 +251,7 @@ class PlannerNodelet : public nodelet::Nodelet {
     }
     publishDiagnostics(plan, start, now, trigger);
     publishVisualization(plan, now);
+    return plan.ok();
   }
 
   // Alive and planning: the trajectory server holds when this stops for heartbeat_timeout.
@@ -313,7 +378,10 @@ class PlannerNodelet : public nodelet::Nodelet {
   ros::Time last_visualization_;
   ros::Time last_replan_tick_;
   ros::Publisher bspline_pub_, heartbeat_pub_, diagnostics_pub_, markers_pub_, pesdf_pub_, path_pub_;
-  ros::Subscriber odom_sub_, subject_sub_, field_sub_;
+  ros::Subscriber odom_sub_, subject_sub_, field_sub_, frame_ack_sub_;
+  std::optional<FrameAcknowledger> acknowledger_;
+  static constexpr double kFrameTolerance = 1e-6;  // s: stamps this close are the same frame's
+  double field_frame_ = -1.0, map_frame_ = -1.0, planned_frame_ = -1.0;  // lockstep: frame times (s)
   ros::ServiceServer mode_srv_, weights_srv_;
   ros::Timer replan_timer_, safety_timer_;
 };

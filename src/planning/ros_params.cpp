@@ -31,6 +31,7 @@ void PlannerNodeConfig::validate() const {
   require(replan_latency >= 0.0, "replan_latency must be >= 0");
   require(max_tracking_error > 0.0, "max_tracking_error must be > 0");
   require(visualization_rate > 0.0, "visualization_rate must be > 0");
+  require(!frame_ack || !map_node.empty(), "map_node must name the mapping nodelet with frame_ack");
 }
 
 TrackingPlannerConfig trackingPlannerConfigFromRos(ParamReader& p) {
@@ -104,6 +105,8 @@ PlannerNodeConfig plannerNodeConfigFromRos(ParamReader& p) {
   read(p, "replan_latency", &c.replan_latency);
   read(p, "max_tracking_error", &c.max_tracking_error);
   read(p, "visualization_rate", &c.visualization_rate);
+  read(p, "frame_ack", &c.frame_ack);
+  read(p, "map_node", &c.map_node);
   c.validate();
   return c;
 }

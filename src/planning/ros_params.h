@@ -20,6 +20,11 @@ struct PlannerNodeConfig {
   double replan_latency = 0.05;        // s: a new trajectory starts this far ahead of now
   double max_tracking_error = 1.0;     // m: farther from the trajectory, replan from odometry
   double visualization_rate = 5.0;     // Hz of markers and P-ESDF slices
+  // The simulator's lockstep: instead of at replan_rate, plan every camera frame once its perception
+  // field, its map (the acknowledgement of map_node, the mapping nodelet of this manager), the
+  // odometry and the subject of its time are in, then acknowledge the frame on /sim/frame_ack.
+  bool frame_ack = false;
+  std::string map_node = "/mapping";
   void validate() const;
 };
 

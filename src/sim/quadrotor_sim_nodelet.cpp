@@ -14,8 +14,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "active_hpe/HumanState.h"
 #include "active_hpe/PositionCommand.h"
@@ -33,6 +35,14 @@ namespace {
 
 bool finite(const geometry_msgs::Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 bool finite(const geometry_msgs::Vector3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+constexpr size_t kSubjectStatesKept = 64;  // ~2 s of /human/state at 30 Hz
 
 }  // namespace
 
@@ -80,6 +90,10 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
                             ros::TransportHints().tcpNoDelay());
 
     clock_ = std::make_unique<SimClock>(settings_.clock, ros::WallTime::now().toSec());
+    // Time 0, latched: nodes of an earlier run (a restarted simulator) learn that time went back, and
+    // in lockstep say they are ready for it.
+    rosgraph_msgs::Clock zero;
+    clock_pub_.publish(zero);
     odom_every_ = std::max<int64_t>(1, std::llround(1.0 / (settings_.odom_rate * settings_.clock.step)));
     markers_every_ = std::max<int64_t>(1, std::llround(1.0 / (settings_.marker_rate * settings_.clock.step)));
     // Wall time, not sim time: this timer is what makes sim time advance.
@@ -90,18 +104,32 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
   }
 
   void onCommand(const active_hpe::PositionCommand::ConstPtr& msg) {
+    // Whatever it holds, a command stamped with a held time releases it (lockstep).
+    clock_->acknowledgeCommand(msg->header.stamp.toSec());
+    if (msg->trajectory_status == active_hpe::PositionCommand::TRAJECTORY_STATUS_EMPTY) return;  // nothing to follow yet
     if (!finite(msg->position) || !finite(msg->velocity) || !finite(msg->acceleration) || !std::isfinite(msg->yaw) ||
         !std::isfinite(msg->yaw_dot)) {
       NODELET_WARN_THROTTLE(1.0, "dropping a PositionCommand with a non-finite field");
       return;
     }
-    reference_.position = Eigen::Vector3d(msg->position.x, msg->position.y, msg->position.z);
-    reference_.velocity = Eigen::Vector3d(msg->velocity.x, msg->velocity.y, msg->velocity.z);
-    reference_.acceleration = Eigen::Vector3d(msg->acceleration.x, msg->acceleration.y, msg->acceleration.z);
-    reference_.yaw = msg->yaw;
-    reference_.yaw_rate = msg->yaw_dot;
+    // Awaited commands take effect at the step they were computed for, however late they came.
+    if (awaitsCommands()) {
+      if (!pending_command_ || msg->header.stamp >= pending_command_->header.stamp) pending_command_ = msg;
+      return;
+    }
+    follow(*msg);
+  }
+
+  bool awaitsCommands() const { return settings_.clock.lockstep && settings_.clock.command_period > 0.0; }
+
+  void follow(const active_hpe::PositionCommand& msg) {
+    reference_.position = Eigen::Vector3d(msg.position.x, msg.position.y, msg.position.z);
+    reference_.velocity = Eigen::Vector3d(msg.velocity.x, msg.velocity.y, msg.velocity.z);
+    reference_.acceleration = Eigen::Vector3d(msg.acceleration.x, msg.acceleration.y, msg.acceleration.z);
+    reference_.yaw = msg.yaw;
+    reference_.yaw_rate = msg.yaw_dot;
     // NaN means: keep the subject centred.
-    commanded_pitch_ = std::isfinite(msg->gimbal_pitch) ? std::optional<double>(msg->gimbal_pitch) : std::nullopt;
+    commanded_pitch_ = std::isfinite(msg.gimbal_pitch) ? std::optional<double>(msg.gimbal_pitch) : std::nullopt;
   }
 
   void onHuman(const active_hpe::HumanState::ConstPtr& msg) {
@@ -109,21 +137,59 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "dropping a HumanState with a non-finite root position");
       return;
     }
-    subject_ = Eigen::Vector3d(msg->root.position.x, msg->root.position.y,
-                               msg->root.position.z + settings_.subject_target_height);
+    if (!finite(msg->velocity)) {
+      NODELET_WARN_THROTTLE(1.0, "dropping a HumanState with a non-finite velocity");
+      return;
+    }
+    SubjectSample sample;
+    sample.stamp = msg->header.stamp.toSec();
+    sample.position = Eigen::Vector3d(msg->root.position.x, msg->root.position.y,
+                                      msg->root.position.z + settings_.subject_target_height);
+    sample.velocity = Eigen::Vector3d(msg->velocity.x, msg->velocity.y, msg->velocity.z);
+    subject_states_.push_back(sample);
+    while (subject_states_.size() > kSubjectStatesKept) subject_states_.pop_front();
   }
 
-  void onFrameAck(const std_msgs::Header::ConstPtr& msg) { clock_->acknowledge(msg->stamp.toSec()); }
+  void onFrameAck(const std_msgs::Header::ConstPtr& msg) {
+    if (!clock_->acknowledge(msg->frame_id, msg->stamp.toSec()) && settings_.clock.lockstep)
+      NODELET_WARN_THROTTLE(5.0, "lockstep: ignoring an acknowledgement from '%s', which is not one of clock/acknowledgers (%s)",
+                            msg->frame_id.c_str(), joined(settings_.clock.acknowledgers).c_str());
+  }
+
+  // The subject the gimbal aims at, at sim time `time`: the person as of the latest camera frame
+  // (a state that has surely arrived, in lockstep, whatever the order of the messages), moved on
+  // with their velocity.
+  std::optional<Eigen::Vector3d> subjectAt(double time) const {
+    const double frame_time = std::floor(time / settings_.clock.frame_period + 1e-6) * settings_.clock.frame_period;
+    for (auto it = subject_states_.rbegin(); it != subject_states_.rend(); ++it) {
+      if (it->stamp <= frame_time + 1e-6) return it->position + it->velocity * (time - it->stamp);
+    }
+    return std::nullopt;
+  }
 
   void onTick(const ros::WallTimerEvent&) {
+    const bool started = clock_->started();
     const int due = clock_->stepsDue(ros::WallTime::now().toSec());
+    if (!clock_->started()) {
+      NODELET_INFO_THROTTLE(5.0, "lockstep: holding time 0 until every acknowledger is ready; waiting for %s",
+                            joined(clock_->unacknowledged()).c_str());
+      return;
+    }
+    if (!started && !clock_->startedWithout().empty())
+      NODELET_WARN("lockstep: started after clock/startup_timeout without %s", joined(clock_->startedWithout()).c_str());
     if (due == 0) return;
     const double dt = settings_.clock.step;
     bool publish_markers = false;
     for (int i = 0; i < due; ++i) {
+      // At an odometry step, the command that answers it (the one the clock was held for).
+      if (pending_command_ && clock_->steps() % odom_every_ == 0 &&
+          pending_command_->header.stamp.toSec() <= clock_->time() + 1e-6) {
+        follow(*pending_command_);
+        pending_command_.reset();
+      }
       const QuadrotorState& state = dynamics_->state();
       dynamics_->setRotorCommand(dynamics_->mix(controller_->compute(state, reference_)));
-      const Eigen::Vector2d target = gimbalTarget(state);
+      const Eigen::Vector2d target = gimbalTarget(state, subjectAt(clock_->time()));
       gimbal_.step(target[0], target[1], dt);
       dynamics_->step(dt);
       clock_->advance(1);
@@ -135,6 +201,11 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
       reported_timeouts_ = clock_->timeouts();
       NODELET_WARN_THROTTLE(5.0, "lockstep: %ld camera frames went unacknowledged on sim/frame_ack within %.1f s",
                             static_cast<long>(reported_timeouts_), settings_.clock.ack_timeout);
+    }
+    if (clock_->commandTimeouts() > reported_command_timeouts_) {
+      reported_command_timeouts_ = clock_->commandTimeouts();
+      NODELET_WARN_THROTTLE(5.0, "lockstep: %ld odometry steps went without their position command within %.1f s",
+                            static_cast<long>(reported_command_timeouts_), settings_.clock.ack_timeout);
     }
     const ros::Time now(clock_->time());
     // Held for a camera frame: tf must already reach the frame's time, or the camera cannot render it.
@@ -148,13 +219,13 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
   // (pitch, pan): the commanded pitch, else straight at the subject; the pan at the subject (the
   // gimbal tracks it, as a film drone's does). Without a subject the pitch holds and the pan follows
   // the body's yaw.
-  Eigen::Vector2d gimbalTarget(const QuadrotorState& state) const {
-    if (!subject_) {
+  Eigen::Vector2d gimbalTarget(const QuadrotorState& state, const std::optional<Eigen::Vector3d>& subject) const {
+    if (!subject) {
       const Eigen::Vector3d forward = state.orientation * Eigen::Vector3d::UnitX();
       return Eigen::Vector2d(commanded_pitch_.value_or(std::nan("")), std::atan2(forward.y(), forward.x()));
     }
     const Eigen::Vector3d camera = state.position + state.orientation * settings_.gimbal.mount_offset;
-    return Eigen::Vector2d(commanded_pitch_.value_or(pitchToward(camera, *subject_)), yawToward(camera, *subject_));
+    return Eigen::Vector2d(commanded_pitch_.value_or(pitchToward(camera, *subject)), yawToward(camera, *subject));
   }
 
   void publishState(const ros::Time& now) {
@@ -207,10 +278,15 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
   Gimbal gimbal_;
   std::unique_ptr<SimClock> clock_;
   FlatOutput reference_;
+  active_hpe::PositionCommand::ConstPtr pending_command_;  // awaited, to follow from its own step on
   std::optional<double> commanded_pitch_;
-  std::optional<Eigen::Vector3d> subject_;
+  struct SubjectSample {
+    double stamp = 0.0;
+    Eigen::Vector3d position, velocity;  // the gimbal's aim point (above the root) and its velocity
+  };
+  std::deque<SubjectSample> subject_states_;
   int64_t odom_every_ = 1, markers_every_ = 1;
-  int64_t reported_timeouts_ = 0;
+  int64_t reported_timeouts_ = 0, reported_command_timeouts_ = 0;
 
   ros::Publisher clock_pub_, odom_pub_, marker_pub_, world_marker_pub_;
   ros::Subscriber command_sub_, human_sub_, ack_sub_;

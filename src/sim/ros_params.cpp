@@ -1,5 +1,6 @@
 #include "ros_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -108,8 +109,11 @@ SimNodeSettings loadSimNodeSettings(ParamReader& p) {
   p.read("clock/camera_rate", camera_rate);
   if (!(camera_rate > 0.0)) p.fail("clock/camera_rate", "must be > 0");
   k.frame_period = 1.0 / camera_rate;
+  p.read("clock/acknowledgers", k.acknowledgers);
+  bool await_commands = false;
+  p.read("clock/await_commands", await_commands);
   p.read("clock/ack_timeout", k.ack_timeout);
-  p.validate(k, "clock");
+  p.read("clock/startup_timeout", k.startup_timeout);
 
   std::string camera_file;
   p.read("camera_file", camera_file);
@@ -125,6 +129,10 @@ SimNodeSettings loadSimNodeSettings(ParamReader& p) {
 
   p.read("tick_rate", s.tick_rate);
   p.read("odom_rate", s.odom_rate);
+  // The commands answer the odometry (the trajectory server's lockstep trigger): one per odometry step.
+  if (await_commands && s.odom_rate > 0.0)
+    k.command_period = static_cast<double>(std::max<int64_t>(1, std::llround(1.0 / (s.odom_rate * k.step)))) * k.step;
+  p.validate(k, "clock");
   p.read("marker_rate", s.marker_rate);
   p.read("frustum_depth", s.frustum_depth);
   p.read("world_file", s.world_file);

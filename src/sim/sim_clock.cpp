@@ -2,10 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace active_hpe::sim {
+namespace {
+
+constexpr double kStampTolerance = 1e-6;  // s: a stamp this close to a held time is that time
+
+}  // namespace
 
 void SimClockConfig::validate() const {
   if (!(std::isfinite(step) && step > 0.0)) {
@@ -20,13 +26,37 @@ void SimClockConfig::validate() const {
   if (!(std::isfinite(frame_period) && frame_period > 0.0)) {
     throw std::invalid_argument("SimClockConfig.frame_period must be > 0, got " + std::to_string(frame_period));
   }
+  if (lockstep && acknowledgers.empty()) {
+    throw std::invalid_argument("SimClockConfig.acknowledgers must name at least one node in lockstep");
+  }
+  for (const std::string& name : acknowledgers) {
+    if (name.empty()) throw std::invalid_argument("SimClockConfig.acknowledgers has an empty name");
+  }
+  if (!(std::isfinite(command_period) && command_period >= 0.0)) {
+    throw std::invalid_argument("SimClockConfig.command_period must be >= 0, got " + std::to_string(command_period));
+  }
+  const double steps_per_command = command_period / step;
+  if (command_period > 0.0 && std::abs(steps_per_command - std::round(steps_per_command)) > 1e-6) {
+    throw std::invalid_argument("SimClockConfig.command_period must be a whole number of steps, got " +
+                                std::to_string(command_period) + " s for steps of " + std::to_string(step) + " s");
+  }
   if (!(std::isfinite(ack_timeout) && ack_timeout > 0.0)) {
     throw std::invalid_argument("SimClockConfig.ack_timeout must be > 0, got " + std::to_string(ack_timeout));
+  }
+  if (!(std::isfinite(startup_timeout) && startup_timeout > 0.0)) {
+    throw std::invalid_argument("SimClockConfig.startup_timeout must be > 0, got " + std::to_string(startup_timeout));
   }
 }
 
 SimClock::SimClock(const SimClockConfig& config, double wall_now) : config_(config) {
   config_.validate();
+  started_ = !config_.lockstep;
+  if (config_.lockstep) {
+    for (const std::string& name : config_.acknowledgers) acknowledged_[name] = -1.0;
+    if (config_.command_period > 0.0) steps_per_command_ = std::llround(config_.command_period / config_.step);
+    waiting_ = true;  // for the acknowledgers to be ready, from now on
+    wait_start_ = wall_now;
+  }
   rebase(wall_now);
 }
 
@@ -40,29 +70,67 @@ int64_t SimClock::frameBoundary(int64_t frame) const {
   return static_cast<int64_t>(std::ceil(static_cast<double>(frame) * config_.frame_period / config_.step - 1e-6));
 }
 
-void SimClock::acknowledge(double frame_time) { acknowledged_time_ = std::max(acknowledged_time_, frame_time); }
+int64_t SimClock::commandBoundary(int64_t command) const {
+  return steps_per_command_ > 0 ? command * steps_per_command_ : std::numeric_limits<int64_t>::max();
+}
+
+int64_t SimClock::nextHold() const { return std::min(frameBoundary(next_frame_), commandBoundary(next_command_)); }
+
+bool SimClock::acknowledge(const std::string& who, double frame_time) {
+  const auto it = acknowledged_.find(who);
+  if (it == acknowledged_.end()) return false;
+  it->second = std::max(it->second, frame_time);
+  return true;
+}
+
+void SimClock::acknowledgeCommand(double command_time) { command_time_ = std::max(command_time_, command_time); }
+
+bool SimClock::acknowledgedBy(double frame_time) const {
+  return std::all_of(acknowledged_.begin(), acknowledged_.end(),
+                     [frame_time](const auto& entry) { return entry.second >= frame_time - kStampTolerance; });
+}
+
+std::vector<std::string> SimClock::unacknowledged() const {
+  const double frame_time = started_ ? static_cast<double>(next_frame_) * config_.frame_period : 0.0;
+  std::vector<std::string> names;
+  for (const auto& [name, time] : acknowledged_) {
+    if (time < frame_time - kStampTolerance) names.push_back(name);
+  }
+  return names;
+}
+
+bool SimClock::release(double wall_now) {
+  if (!waiting_) {
+    waiting_ = true;
+    wait_start_ = wall_now;
+  }
+  const double waited = wall_now - wait_start_;
+  if (!started_) {
+    if (!acknowledgedBy(0.0) && waited < config_.startup_timeout) return false;
+    started_without_ = unacknowledged();
+    started_ = true;
+  } else {
+    const bool at_frame = steps_ >= frameBoundary(next_frame_);
+    const bool at_command = steps_ >= commandBoundary(next_command_);
+    // The frame is stamped with its own time, up to a step before the held time.
+    const bool frame_done = !at_frame || acknowledgedBy(static_cast<double>(next_frame_) * config_.frame_period);
+    const bool command_done = !at_command || command_time_ >= time() - kStampTolerance;
+    if (!(frame_done && command_done) && waited < config_.ack_timeout) return false;
+    if (!frame_done) ++timeouts_;
+    if (!command_done) ++command_timeouts_;
+    if (at_frame) ++next_frame_;
+    if (at_command) ++next_command_;
+  }
+  waiting_ = false;
+  rebase(wall_now);  // the wait is not time to catch up on
+  return true;
+}
 
 int SimClock::stepsDue(double wall_now) {
   int64_t limit = config_.max_steps_per_tick;
   if (config_.lockstep) {
-    int64_t boundary = frameBoundary(next_frame_);
-    if (steps_ >= boundary) {
-      if (!waiting_) {
-        waiting_ = true;
-        wait_start_ = wall_now;
-      }
-      // The frame is stamped with its own time, up to a step before the held time.
-      const double frame_time = static_cast<double>(next_frame_) * config_.frame_period;
-      const bool acknowledged = acknowledged_time_ >= frame_time - 1e-6;
-      const bool timed_out = wall_now - wait_start_ >= config_.ack_timeout;
-      if (!acknowledged && !timed_out) return 0;
-      if (!acknowledged) ++timeouts_;
-      waiting_ = false;
-      ++next_frame_;
-      boundary = frameBoundary(next_frame_);
-      rebase(wall_now);  // the wait is not time to catch up on
-    }
-    limit = std::min(limit, boundary - steps_);
+    if ((!started_ || steps_ >= nextHold()) && !release(wall_now)) return 0;
+    limit = std::min(limit, nextHold() - steps_);
   }
   if (config_.real_time_factor <= 0.0) return static_cast<int>(limit);
 

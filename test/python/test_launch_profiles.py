@@ -48,3 +48,24 @@ def test_prior_map_starts_from_the_worlds_octomap_with_the_nodes_own_settings():
     assert params["/planner/observed_space/enabled"] is False
     assert params["/planner/optimizer/min_clearance"] == pytest.approx(0.4)
     assert params["/camera_sim_node/depth_width"] != 424
+
+
+def test_lockstep_by_default_with_every_acknowledger_acknowledging():
+    params = launch_params()
+    with open(os.path.join(ROOT, "config", "lockstep.yaml"), encoding="utf-8") as stream:
+        profile = dict(flatten(yaml.safe_load(stream)))
+    for name, value in profile.items():
+        assert params.get(name) == value, name
+    # Each node the simulator waits for is told to acknowledge: a missing one would stall every frame.
+    for node in params["/quadrotor_sim/clock/acknowledgers"]:
+        assert params.get(f"{node}/frame_ack") is True, node
+    assert params["/planner/map_node"] in params["/quadrotor_sim/clock/acknowledgers"]
+    assert params["/traj_server/command_on_odometry"] is True
+
+
+def test_without_lockstep_every_node_runs_on_its_own_timers():
+    params = launch_params("lockstep:=false")
+    assert params["/quadrotor_sim/clock/lockstep"] is False
+    assert params.get("/planner/frame_ack", False) is False
+    assert params.get("/traj_server/command_on_odometry", False) is False
+    assert params.get("/hpe_node/frame_ack", False) is False

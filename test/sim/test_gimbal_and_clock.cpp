@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "active_hpe/sim/gimbal.h"
 #include "active_hpe/sim/sim_clock.h"
@@ -92,24 +94,59 @@ TEST(SimClock, AsFastAsPossible) {
   EXPECT_EQ(clock.stepsDue(0.0), 37);
 }
 
-TEST(SimClock, LockstepHoldsAtEachFrameUntilAcknowledged) {
+// A lockstep clock with the given acknowledgers, every one of them ready: released from time 0.
+sim::SimClock startedLockstepClock(sim::SimClockConfig config, std::vector<std::string> acknowledgers) {
+  config.lockstep = true;
+  config.acknowledgers = acknowledgers;
+  sim::SimClock clock(config, 0.0);
+  for (const std::string& name : acknowledgers) clock.acknowledge(name, 0.0);
+  return clock;
+}
+
+TEST(SimClock, LockstepHoldsTimeZeroUntilEveryAcknowledgerIsReady) {
   sim::SimClockConfig config;
   config.real_time_factor = 0.0;
   config.lockstep = true;
+  config.acknowledgers = {"/camera", "/planner"};
+  config.startup_timeout = 10.0;
+  sim::SimClock clock(config, 0.0);
+  EXPECT_EQ(clock.stepsDue(0.0), 0);
+  EXPECT_FALSE(clock.acknowledge("/someone_else", 0.0));
+  EXPECT_TRUE(clock.acknowledge("/camera", 0.0));
+  EXPECT_EQ(clock.stepsDue(1.0), 0);
+  EXPECT_EQ(clock.unacknowledged(), std::vector<std::string>{"/planner"});
+  EXPECT_FALSE(clock.started());
+  clock.acknowledge("/planner", 0.0);
+  EXPECT_GT(clock.stepsDue(2.0), 0);
+  EXPECT_TRUE(clock.started());
+
+  sim::SimClock silent(config, 0.0);  // nobody answers: it starts after the startup timeout
+  EXPECT_EQ(silent.stepsDue(9.9), 0);
+  EXPECT_GT(silent.stepsDue(10.0), 0);
+  EXPECT_EQ(silent.startedWithout(), (std::vector<std::string>{"/camera", "/planner"}));
+  EXPECT_TRUE(clock.startedWithout().empty());
+}
+
+TEST(SimClock, LockstepHoldsAtEachFrameUntilEveryAcknowledgerHasIt) {
+  sim::SimClockConfig config;
+  config.real_time_factor = 0.0;
   config.frame_period = 0.1;  // 50 steps
   config.ack_timeout = 2.0;
-  sim::SimClock clock(config, 0.0);
+  sim::SimClock clock = startedLockstepClock(config, {"/hpe", "/mapping"});
   EXPECT_EQ(clock.stepsDue(0.0), 50);  // up to the first frame, not past it
   clock.advance(50);
   EXPECT_TRUE(clock.atFrameBoundary());
   EXPECT_EQ(clock.stepsDue(0.5), 0);
   EXPECT_TRUE(clock.waitingForAcknowledgement());
-  clock.acknowledge(0.05);  // an older frame does not release it
+  clock.acknowledge("/hpe", 0.05);  // an older frame does not release it
+  clock.acknowledge("/mapping", 0.1);
   EXPECT_EQ(clock.stepsDue(1.0), 0);
-  clock.acknowledge(0.1);
+  EXPECT_EQ(clock.unacknowledged(), std::vector<std::string>{"/hpe"});
+  clock.acknowledge("/hpe", 0.1);
   EXPECT_EQ(clock.stepsDue(1.1), 50);
   EXPECT_FALSE(clock.waitingForAcknowledgement());
   clock.advance(50);
+  clock.acknowledge("/hpe", 0.2);      // one of the two
   EXPECT_EQ(clock.stepsDue(2.0), 0);   // held at 0.2 s: the wait starts at wall 2.0
   EXPECT_EQ(clock.stepsDue(3.9), 0);
   EXPECT_EQ(clock.stepsDue(4.0), 50);  // timed out after 2 wall s
@@ -119,8 +156,7 @@ TEST(SimClock, LockstepHoldsAtEachFrameUntilAcknowledged) {
 TEST(SimClock, LockstepHoldsAtTheFirstStepAtOrAfterEachFrameTime) {
   sim::SimClockConfig config;  // 15 Hz frames, 2 ms steps: frames fall between steps
   config.real_time_factor = 0.0;
-  config.lockstep = true;
-  sim::SimClock clock(config, 0.0);
+  sim::SimClock clock = startedLockstepClock(config, {"/hpe"});
   double wall = 0.0;
   for (int frame = 1; frame <= 30; ++frame) {
     while (!clock.atFrameBoundary()) clock.advance(clock.stepsDue(wall));
@@ -128,10 +164,49 @@ TEST(SimClock, LockstepHoldsAtTheFirstStepAtOrAfterEachFrameTime) {
     EXPECT_GE(clock.time(), frame_time - 1e-9) << frame;
     EXPECT_LT(clock.time(), frame_time + config.step) << frame;
     EXPECT_EQ(clock.stepsDue(wall), 0);
-    clock.acknowledge(frame_time);  // stamped with the frame's own time
+    clock.acknowledge("/hpe", frame_time);  // stamped with the frame's own time
     wall += 0.01;
     ASSERT_GT(clock.stepsDue(wall), 0) << frame;
   }
+  EXPECT_EQ(clock.timeouts(), 0);
+}
+
+TEST(SimClock, LockstepHoldsAtEveryCommandTimeUntilItsCommandArrives) {
+  sim::SimClockConfig config;
+  config.real_time_factor = 0.0;
+  config.step = 0.01;
+  config.frame_period = 0.1;     // 10 steps
+  config.command_period = 0.04;  // 4 steps: holds at 4, 8, 10 (frame), 12, 16, 20 (both), ...
+  config.ack_timeout = 1.0;
+  sim::SimClock clock = startedLockstepClock(config, {"/hpe"});
+  EXPECT_EQ(clock.stepsDue(0.0), 4);
+  clock.advance(4);
+  EXPECT_EQ(clock.stepsDue(0.0), 0);
+  clock.acknowledgeCommand(0.03);  // an older command does not release it
+  EXPECT_EQ(clock.stepsDue(0.0), 0);
+  clock.acknowledgeCommand(0.04);
+  EXPECT_EQ(clock.stepsDue(0.0), 4);
+  clock.advance(4);
+  clock.acknowledgeCommand(0.08);
+  EXPECT_EQ(clock.stepsDue(0.0), 2);  // on to the frame at step 10
+  clock.advance(2);
+  EXPECT_EQ(clock.stepsDue(0.0), 0);
+  clock.acknowledge("/hpe", 0.1);
+  EXPECT_EQ(clock.stepsDue(0.0), 2);
+  clock.advance(2);
+  clock.acknowledgeCommand(0.12);
+  clock.advance(clock.stepsDue(0.0));
+  clock.acknowledgeCommand(0.16);
+  EXPECT_EQ(clock.stepsDue(0.0), 4);
+  clock.advance(4);                    // step 20: a frame and a command time at once
+  clock.acknowledgeCommand(0.2);
+  EXPECT_EQ(clock.stepsDue(0.0), 0);   // the frame is still to come
+  clock.acknowledge("/hpe", 0.2);
+  EXPECT_EQ(clock.stepsDue(0.0), 4);
+  clock.advance(4);
+  EXPECT_EQ(clock.stepsDue(0.5), 0);
+  EXPECT_EQ(clock.stepsDue(1.5), 4);   // no command within the timeout: it goes on, counted
+  EXPECT_EQ(clock.commandTimeouts(), 1);
   EXPECT_EQ(clock.timeouts(), 0);
 }
 
@@ -144,4 +219,16 @@ TEST(SimClock, ValidateNamesTheBadField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("step"), std::string::npos);
   }
+}
+
+TEST(SimClock, ValidateRefusesACommandPeriodBetweenSteps) {
+  sim::SimClockConfig config;
+  config.step = 0.002;
+  config.command_period = 0.005;
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config.command_period = 0.01;
+  EXPECT_NO_THROW(config.validate());
+  config.lockstep = true;
+  config.acknowledgers.clear();
+  EXPECT_THROW(config.validate(), std::invalid_argument);
 }

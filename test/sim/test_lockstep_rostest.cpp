@@ -1,6 +1,7 @@
 // rostest: in lockstep, sim time stops at every camera frame (15 Hz of sim time) until the frame is
 // acknowledged, however long the pipeline takes, and tf already reaches the frame's time while held.
-// This node plays the camera and the perception pipeline; meanwhile a commanded hover holds.
+// This node plays the camera and the perception pipeline (the one acknowledger, which time 0 waits
+// for too); meanwhile a commanded hover holds.
 
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
@@ -38,9 +39,16 @@ TEST(SimLockstep, SimTimeHoldsAtEveryFrameUntilAcknowledged) {
   ros::Publisher command_pub = nh.advertise<active_hpe::PositionCommand>("sim/position_cmd", 1, /*latch=*/true);
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener(tf_buffer);
-  ASSERT_TRUE(ros::Time::waitForValid(ros::WallDuration(30.0))) << "no /clock";
-  // Subscriptions connect while the first frame is held (it waits for its acknowledgement).
-  ros::WallDuration(1.0).sleep();
+  // Time 0 is held until this node, the one acknowledger, says it is ready.
+  std_msgs::Header ready;
+  ready.frame_id = ros::this_node::getName();
+  const ros::WallTime start_deadline = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (ros::Time::now().isZero()) {
+    ASSERT_LT(ros::WallTime::now(), start_deadline) << "sim time never started";
+    ack_pub.publish(ready);
+    ros::spinOnce();
+    ros::WallDuration(0.05).sleep();
+  }
 
   active_hpe::PositionCommand command;
   command.header.frame_id = "world";
@@ -48,6 +56,7 @@ TEST(SimLockstep, SimTimeHoldsAtEveryFrameUntilAcknowledged) {
   command.position.z = 1.8;
   command.yaw = M_PI;
   command.gimbal_pitch = std::nan("");
+  command.trajectory_status = active_hpe::PositionCommand::TRAJECTORY_STATUS_READY;
   command_pub.publish(command);
 
   auto spinFor = [](double wall_seconds) {
@@ -91,6 +100,7 @@ TEST(SimLockstep, SimTimeHoldsAtEveryFrameUntilAcknowledged) {
       if (HasFatalFailure()) return;
     }
     std_msgs::Header ack;
+    ack.frame_id = ros::this_node::getName();
     ack.stamp = ros::Time(frame_time);
     ack_pub.publish(ack);
   }
