@@ -36,6 +36,7 @@ viewpoints:
   min_height: 1.0
   max_height: 3.5
   switch_gain: 0.05          # a new view must be this much better to take over
+  switch_gain_per_radian: 0.02  # and better by this much more per radian round the subject from the current view
 prediction_time: 0.5         # s: the goal is placed where the subject will be
 subject_keep_out: 2.0        # m, horizontal: the trajectory keeps off the subject's path until then (0: off)
 heading_speed: 0.5           # m/s: the body faces its velocity plus this towards the subject (hovering: the

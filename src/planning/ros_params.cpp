@@ -70,6 +70,7 @@ TrackingPlannerConfig trackingPlannerConfigFromRos(ParamReader& p) {
   read(p, "viewpoints/min_height", &v.min_height);
   read(p, "viewpoints/max_height", &v.max_height);
   read(p, "viewpoints/switch_gain", &v.switch_gain);
+  read(p, "viewpoints/switch_gain_per_radian", &v.switch_gain_per_radian);
   read(p, "viewpoints/subject_clearance", &v.subject_clearance);
   read(p, "field/min_distance", &c.field.min_distance);
   read(p, "field/max_distance", &c.field.max_distance);

@@ -1,5 +1,6 @@
 #include "active_hpe/planning/viewpoint_selector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,6 +15,7 @@ void ViewpointSelectorConfig::validate() const {
   require(subject_clearance >= 0.0, "subject_clearance must be >= 0");
   require(max_height > min_height, "max_height must be > min_height");
   require(switch_gain >= 0.0, "switch_gain must be >= 0");
+  require(switch_gain_per_radian >= 0.0 && std::isfinite(switch_gain_per_radian), "switch_gain_per_radian must be >= 0");
   require(!line_of_sight_heights.empty(), "line_of_sight_heights must not be empty");
 }
 
@@ -61,6 +63,24 @@ ViewpointStatus ViewpointSelector::check(const Eigen::Vector3d& viewpoint, const
   return ViewpointStatus::kValid;
 }
 
+const ViewpointCandidate* ViewpointSelector::cheapestMoveFrom(const ViewpointCandidate& current,
+                                                              const Eigen::Vector3d& centre,
+                                                              const std::vector<ViewpointCandidate>& candidates,
+                                                              double* cost) const {
+  const Eigen::Vector3d from = (current.position - centre).normalized();
+  const ViewpointCandidate* cheapest = nullptr;
+  for (const ViewpointCandidate& c : candidates) {
+    if (c.status != ViewpointStatus::kValid || c.cell == current.cell) continue;
+    const double turn = std::acos(std::clamp(from.dot((c.position - centre).normalized()), -1.0, 1.0));
+    const double c_cost = c.error + config_.switch_gain_per_radian * turn;
+    if (!cheapest || c_cost < *cost) {
+      cheapest = &c;
+      *cost = c_cost;
+    }
+  }
+  return cheapest;
+}
+
 ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const mapping::OccupancyGrid& grid,
                                             const mapping::EsdfMap& esdf, double subject_heading) {
   ViewpointDecision decision;
@@ -95,14 +115,18 @@ ViewpointDecision ViewpointSelector::select(const PerceptionField& field, const 
     current = decision.candidates[rank_of[field.cellIndex(field.nearestColumn(world_azimuth), row)]];
     current.position = field.viewpointAt(world_azimuth, row, config_.preferred_distance);
     current.status = check(current.position, subjectRoot(field), grid, esdf);
+    double move_cost = 0.0;
+    const ViewpointCandidate* move = cheapestMoveFrom(current, field.centre(), decision.candidates, &move_cost);
     if (current.status != ViewpointStatus::kValid) {
+      if (move) chosen = move;  // else the best valid view is the current one's own cell
       decision.reason = std::string("the current view became ") + toString(current.status);
     } else if (best_valid->cell == current.cell) {
       chosen = &current;
       decision.reason = "keeping the current view";
     } else if (current_->fallback && best_valid->error < current.error) {
       decision.reason = "a better view is valid again";
-    } else if (best_valid->error < current.error - config_.switch_gain) {
+    } else if (move && move_cost < current.error - config_.switch_gain) {
+      chosen = move;
       decision.reason = "a clearly better view";
     } else {
       chosen = &current;

@@ -96,9 +96,50 @@ TEST(ViewpointSelector, HysteresisKeepsTheViewUnlessAnotherIsClearlyBetter) {
   auto decision = selector.select(field(0.10f, 0.08f), world.grid, world.esdf);
   EXPECT_EQ(decision.chosen->cell, kBestColumn) << decision.reason;
   EXPECT_NE(decision.reason.find("hysteresis"), std::string::npos);
-  // Clearly better: switch.
-  decision = selector.select(field(0.10f, 0.02f), world.grid, world.esdf);
+  // Clearly better, even half round the subject: switch.
+  decision = selector.select(field(0.20f, 0.02f), world.grid, world.esdf);
   EXPECT_EQ(decision.chosen->cell, kSecondColumn) << decision.reason;
+}
+
+TEST(ViewpointSelector, AViewFarRoundTheSubjectMustBeBetterByMore) {
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;  // switch_gain 0.05, switch_gain_per_radian 0.02
+  auto withView = [](int column, float error) {
+    std::vector<float> errors(24 * 3, 0.7f);
+    errors[kBestColumn] = 0.10f;
+    errors[column] = error;
+    return PerceptionField(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  };
+  ASSERT_EQ(selector.select(withView(kSecondColumn, 0.3f), world.grid, world.esdf).chosen->cell, kBestColumn);
+  // 0.08 better at the mirror view (pi round: 0.05 + 0.063 needed): kept.
+  auto decision = selector.select(withView(kSecondColumn, 0.02f), world.grid, world.esdf);
+  EXPECT_EQ(decision.chosen->cell, kBestColumn) << decision.reason;
+  EXPECT_NE(decision.reason.find("hysteresis"), std::string::npos);
+  // As much better 30 deg round (0.05 + 0.010 needed): taken.
+  decision = selector.select(withView(kBestColumn + 2, 0.02f), world.grid, world.esdf);
+  EXPECT_EQ(decision.chosen->cell, kBestColumn + 2) << decision.reason;
+  EXPECT_NE(decision.reason.find("clearly better"), std::string::npos);
+}
+
+TEST(ViewpointSelector, AForcedSwitchTakesAValidViewAsideRatherThanTheMirrorView) {
+  // The kept view (+y) becomes occluded. The mirror view (-y) is a little better than the views
+  // beside the kept one, 60 deg round (which the wall across +y does not block): the drone moves aside.
+  World world;
+  world.esdf.update(world.grid);
+  ViewpointSelector selector;
+  std::vector<float> errors(24 * 3, 0.7f);
+  errors[kBestColumn] = 0.10f;
+  errors[kSecondColumn] = 0.12f;
+  errors[kBestColumn - 4] = errors[kBestColumn + 4] = 0.13f;
+  const PerceptionField f(24, kElevations, errors, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  ASSERT_EQ(selector.select(f, world.grid, world.esdf).chosen->cell, kBestColumn);
+  world.addWall();
+  const auto decision = selector.select(f, world.grid, world.esdf);
+  ASSERT_TRUE(decision.chosen);
+  EXPECT_TRUE(decision.chosen->cell == kBestColumn - 4 || decision.chosen->cell == kBestColumn + 4)
+      << decision.chosen->cell << ": " << decision.reason;
+  EXPECT_NE(decision.reason.find("occluded"), std::string::npos) << decision.reason;
 }
 
 TEST(ViewpointSelector, AViewOutOfReachAboveDoesNotUndoTheHysteresis) {

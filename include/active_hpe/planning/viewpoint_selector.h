@@ -5,8 +5,8 @@
 // refused: it is approached, and the trajectory planner flies only as far as it can stop before that
 // space (observed_space.h). Refusing it would send the drone to the only views a camera aimed at the
 // person has observed, those beyond the person, behind them. Hysteresis keeps the choice unless
-// another valid view is clearly better or the current one becomes invalid (the kept view turns with
-// the subject's heading), and a fallback choice
+// another valid view is clearly better, by more the farther round the subject it is, or the current
+// one becomes invalid (the kept view turns with the subject's heading), and a fallback choice
 // (made because better views were in collision or occluded) returns to the better view as soon as it
 // is valid again. Every decision says why it was taken.
 
@@ -31,6 +31,11 @@ struct ViewpointSelectorConfig {
   double min_height = 0.8;           // m: viewpoints lower than this are unreachable
   double max_height = 3.5;
   double switch_gain = 0.05;         // error a valid view must beat the current one by to take over
+  // Error per radian of the turn round the subject from the current view to another: a view far
+  // round the person must be better by more (the way there is flown at views in between), and a
+  // forced switch (the current view occluded or in collision) takes the valid view of the lowest error
+  // plus this price, a view aside rather than the mirror view.
+  double switch_gain_per_radian = 0.02;
   void validate() const;
 };
 
@@ -75,6 +80,10 @@ class ViewpointSelector {
 
  private:
   bool lineOfSightClear(const Eigen::Vector3d& from, const Eigen::Vector3d& subject, const mapping::OccupancyGrid& grid) const;
+  // The valid candidate other than `current` of the lowest error plus the price of the turn to it
+  // from `current` round the field's centre; nullptr if there is none.
+  const ViewpointCandidate* cheapestMoveFrom(const ViewpointCandidate& current, const Eigen::Vector3d& centre,
+                                             const std::vector<ViewpointCandidate>& candidates, double* cost) const;
 
   // The current choice, kept relative to the subject's heading: fields arrive with different camera
   // bearings, and a subject who turns round turns the view with them, as the fixed views turn.
