@@ -78,6 +78,14 @@ def test_run_log_rejects_wrong_arity_and_round_trips(tmp_path):
     assert len(loaded) == 2
 
 
+def test_a_run_log_from_before_a_column_was_added_loads_with_nan_there(tmp_path):
+    old_plans = np.array([[0.5, 1.0, 2.0, 1.5, 0.5, 0.0, 4.0, 1.5, 0.0]])   # no total_cpu_ms yet
+    np.savez_compressed(tmp_path / "run.npz", plans=old_plans)
+    plans = RunLog.load(tmp_path / "run.npz").array("plans")
+    np.testing.assert_array_equal(plans[0, :9], old_plans[0])
+    assert plans.shape == (1, 10) and np.isnan(plans[0, 9])
+
+
 def synthetic_log():
     """The drone flies along y = 0 from x = -3 to 3 through the trunk at the origin at 1 m height
     (one collision), 10 samples per second for 6 s; the person stands at (0, 4)."""
@@ -94,7 +102,7 @@ def synthetic_log():
     log.append("pose", 0.4, 1, 0, 0.0, nan, 0.0, 1.0)    # nothing detected: no MSE
     log.append("pose", 0.8, 0, 0, nan, nan, nan, nan)    # the person out of view: not scored
     for t, ok, total in [(0.0, 1, 1.0), (0.1, 1, 2.0), (0.2, 0, 3.0)]:
-        log.append("plans", t, ok, total, total / 2, total / 2, 0.0, 0.0, 1.5, 0)
+        log.append("plans", t, ok, total, total / 2, total / 2, 0.0, 0.0, 1.5, 0, 0.9 * total)
     log.append("fields", 0.0, 1, 30.0, 20.0, -15.0, 0.0)
     log.append("fields", 0.2, 0, nan, nan, nan, nan)
     log.append("views", 0.0, -90.0, 4.0, 4.1)
@@ -123,6 +131,7 @@ def test_summary_figures_of_a_synthetic_run():
     assert summary["replanning"]["success_rate"] == pytest.approx(2 / 3)
     assert summary["replanning"]["total_ms"]["median"] == pytest.approx(2.0)
     assert summary["replanning"]["total_ms"]["max"] == pytest.approx(3.0)
+    assert summary["replanning"]["total_cpu_ms"]["median"] == pytest.approx(1.8)
     assert summary["perception_fields"] == {"count": 2, "valid_rate": 0.5}
     text = summary_markdown(summary)
     assert "| PCK@0.1 | 0.500 |" in text and "mode `active`" in text

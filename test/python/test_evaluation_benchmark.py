@@ -34,7 +34,7 @@ def synthetic_run_log(pck, mse, duration, clearance=3.0):
         log.append("camera_frames", t, 1)
         log.append("pose", t, 1, 1, pck, mse, 0.9, 0.1)
         if i % 10 == 0:
-            log.append("plans", t, 1, 1.0, 0.5, 0.5, 0.0, 0.0, 1.5, 0)
+            log.append("plans", t, 1, 1.0, 0.5, 0.5, 0.0, 0.0, 1.5, 0, 0.9)
     return log
 
 

@@ -72,7 +72,8 @@ def test_the_report_names_the_growing_process():
     gaps = {"/sim/odom": SequenceGaps()}
     for seq in (1, 2, 4):
         gaps["/sim/odom"].add(seq)
-    replanning = {"plans": 3, "success_rate": 1.0, "total_ms": {"median": 1.0, "p95": 2.0, "p99": 2.5, "max": 3.0}}
+    replanning = {"plans": 3, "success_rate": 1.0, "total_ms": {"median": 1.0, "p95": 2.0, "p99": 2.5, "max": 3.0},
+                  "total_cpu_ms": {"median": 0.9, "p95": 1.8, "p99": 2.2, "max": 2.9}}
     text = soak_markdown("Soak", 300.0, 900.0, growth, gaps, [("camera frames rendered", 4500)], replanning,
                          replanning_histogram([1.0, 2.0, 3.0]), 10.0, 0.05, 60.0)
     assert "| /hpe_node |" in text and "GROWS" in text.split("/hpe_node")[1].split("\n")[0]

@@ -110,11 +110,11 @@ def test_each_scored_frame_and_field_is_logged_relative_to_the_persons_facing():
     diagnostics = stamped(DiagnosticArray(), 1.0)
     diagnostics.status = [DiagnosticStatus(name="planner", values=[
         KeyValue("plan_status", "success"), KeyValue("total_ms", "1.5"), KeyValue("goal", "0.5 4.0 2.4"),
-        KeyValue("viewpoint_rank", "1")])]
+        KeyValue("viewpoint_rank", "1"), KeyValue("total_cpu_ms", "1.2")])]
     recorder.on_planner(diagnostics)
     log = recorder.snapshot()
     azimuth, elevation, distance = log.array("views")[0, 1:]
     assert azimuth == pytest.approx(90.0) and elevation == pytest.approx(20.0)
     assert distance == pytest.approx(4.0 / np.cos(np.radians(20.0)))
     np.testing.assert_allclose(log.array("fields")[0, 1:], [1.0, -180.0, 20.0, 90.0, 0.0], atol=1e-9)
-    np.testing.assert_allclose(log.array("plans")[0, 1:], [1.0, 1.5, np.nan, np.nan, 0.5, 4.0, 2.4, 1.0])
+    np.testing.assert_allclose(log.array("plans")[0, 1:], [1.0, 1.5, np.nan, np.nan, 0.5, 4.0, 2.4, 1.0, 1.2])

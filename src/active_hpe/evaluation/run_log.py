@@ -16,7 +16,8 @@ def _keypoint_columns(with_confidence):
 # Series name -> its columns (after t). Plans: a status of 1 is a successful plan. Views
 # (evaluation.viewing): where the drone watched from at each scored frame, relative to the person's
 # facing; fields: the best and second-best cells the same way; plans: the goal the planner flew to and
-# the rank of the chosen view in the field. Keypoints: every frame's ground truth and HPE output (px,
+# the rank of the chosen view in the field, total_ms its wall time, total_cpu_ms the planner thread's
+# CPU time. A file from before a column was added loads with NaN in it. Keypoints: every frame's ground truth and HPE output (px,
 # NaN where missing), labelled flight data.
 SERIES = {
     "drone": ("x", "y", "z"),
@@ -26,7 +27,7 @@ SERIES = {
     "views": ("relative_azimuth_deg", "elevation_deg", "distance"),
     "fields": ("valid", "best_azimuth_deg", "best_elevation_deg", "second_azimuth_deg", "second_elevation_deg"),
     "plans": ("success", "total_ms", "front_end_ms", "optimization_ms", "goal_x", "goal_y", "goal_z",
-              "viewpoint_rank"),
+              "viewpoint_rank", "total_cpu_ms"),
     "gt_keypoints": _keypoint_columns(with_confidence=False),
     "hpe_keypoints": _keypoint_columns(with_confidence=True),
 }
@@ -70,5 +71,9 @@ class RunLog:
         with np.load(path) as data:
             for name in SERIES:
                 if name in data:
-                    log._rows[name] = [tuple(row) for row in data[name]]
+                    rows = data[name]
+                    missing = 1 + len(SERIES[name]) - rows.shape[1]
+                    if missing > 0:
+                        rows = np.hstack([rows, np.full((len(rows), missing), np.nan)])
+                    log._rows[name] = [tuple(row) for row in rows]
         return log

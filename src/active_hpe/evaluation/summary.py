@@ -111,6 +111,7 @@ def summarize(log: RunLog, world, collision_radius, mode="", world_name=""):
         "replanning": {"plans": int(len(plans)),
                        "success_rate": _finite_mean(plans[:, 1]) if len(plans) else float("nan"),
                        "total_ms": _percentiles(plans[:, 2]),
+                       "total_cpu_ms": _percentiles(plans[:, 9]),
                        "front_end_ms": _percentiles(plans[:, 3]),
                        "optimization_ms": _percentiles(plans[:, 4])},
     }
@@ -126,7 +127,7 @@ def summary_markdown(summary):
     """A short markdown report of a summary dict."""
     pose, flight = summary["pose"], summary["flight"]
     fields, plans = summary["perception_fields"], summary["replanning"]
-    total = plans["total_ms"]
+    total, cpu = plans["total_ms"], plans["total_cpu_ms"]
     lines = [
         f"# Run summary: world `{summary['world']}`, mode `{summary['mode']}`",
         "",
@@ -149,6 +150,8 @@ def summary_markdown(summary):
         f"| replans (success rate) | {plans['plans']} ({_fmt(plans['success_rate'])}) |",
         f"| replanning time median / p95 / p99 / max | {_fmt(total['median'], 2)} / {_fmt(total['p95'], 2)} / "
         f"{_fmt(total['p99'], 2)} / {_fmt(total['max'], 2)} ms |",
+        f"| replanning CPU time (planner thread) median / p95 / p99 / max | {_fmt(cpu['median'], 2)} / "
+        f"{_fmt(cpu['p95'], 2)} / {_fmt(cpu['p99'], 2)} / {_fmt(cpu['max'], 2)} ms |",
         "",
     ]
     return "\n".join(lines)

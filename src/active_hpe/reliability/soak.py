@@ -115,9 +115,11 @@ def soak_markdown(title, sim_seconds, wall_seconds, growth, gaps, pipeline, repl
     for topic, g in sorted(gaps.items()):
         lines.append(f"| {topic} | {g.received} | {g.missed} | {_fmt(100 * g.missed_fraction, 2)} % | {g.restarts} |")
     lines += ["", "| run | value |", "|---|---|"] + [f"| {what} | {value} |" for what, value in pipeline]
-    total = replanning["total_ms"]
+    total, cpu = replanning["total_ms"], replanning["total_cpu_ms"]
     lines += ["", f"Replanning: {replanning['plans']} plans, success rate {_fmt(replanning['success_rate'], 3)}; "
                   f"total time median {_fmt(total['median'], 2)} ms, p95 {_fmt(total['p95'], 2)} ms, "
-                  f"p99 {_fmt(total['p99'], 2)} ms, max {_fmt(total['max'], 2)} ms.", "",
+                  f"p99 {_fmt(total['p99'], 2)} ms, max {_fmt(total['max'], 2)} ms; the planner thread's CPU time "
+                  f"median {_fmt(cpu['median'], 2)} ms, p95 {_fmt(cpu['p95'], 2)} ms, p99 {_fmt(cpu['p99'], 2)} ms, "
+                  f"max {_fmt(cpu['max'], 2)} ms.", "",
               "| replanning time | plans |", "|---|---|"] + [f"| {label} | {count} |" for label, count in histogram]
     return "\n".join(lines + [""])

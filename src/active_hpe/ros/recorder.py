@@ -141,7 +141,7 @@ class RosRunRecorder:
             self._append("plans", msg.header, values.get("plan_status") == "success",
                          _float(values.get("total_ms")), _float(values.get("front_end_ms")),
                          _float(values.get("optimization_ms")), *_point(values.get("goal")),
-                         _float(values.get("viewpoint_rank")))
+                         _float(values.get("viewpoint_rank")), _float(values.get("total_cpu_ms")))
 
     def recorded_duration(self):
         """s of sim time between the first and the latest odometry (across jumps back); None before the first."""
