@@ -11,7 +11,9 @@
 quadrotor_sim:
   clock:
     lockstep: true
-    acknowledgers: [/camera_sim_node, /hpe_node, /mapping, /planner]
+    # /human/state: the person's state of the frame's time has reached the simulator, whose gimbal aims
+    # from it (the person's node publishes at exact multiples of its period, time 0 latched).
+    acknowledgers: [/camera_sim_node, /hpe_node, /mapping, /planner, /human/state]
     await_commands: true
 camera_sim_node:
   frame_ack: true

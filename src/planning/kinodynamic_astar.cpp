@@ -97,10 +97,15 @@ template <typename Segment>
 bool KinodynamicAstar::segmentIsFree(const mapping::OccupancyGrid& grid, const Segment& segment,
                                      double length_bound) const {
   const int steps = std::max(1, static_cast<int>(std::ceil(length_bound / config_.check_spacing)));
-  for (int k = 1; k <= steps; ++k) {
+  const auto freeAt = [&](int k) {
     const double t = segment.duration * k / steps;
-    if (!isFree(grid, segment.position(t), unitOrZero(segment.velocity(t)))) return false;
-  }
+    return isFree(grid, segment.position(t), unitOrZero(segment.velocity(t)));
+  };
+  // The end first: most segments that are not free end in an obstacle, outside the window or in
+  // unobserved space, and one check then spares the walk along them (the answer is the same).
+  if (!freeAt(steps)) return false;
+  for (int k = 1; k < steps; ++k)
+    if (!freeAt(k)) return false;
   return true;
 }
 

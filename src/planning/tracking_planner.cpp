@@ -1,5 +1,6 @@
 #include "active_hpe/planning/tracking_planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -65,6 +66,7 @@ void TrackingPlannerConfig::validate() const {
   require(std::abs(baseline_elevation) < 0.5 * M_PI, "baseline_elevation must be within (-pi/2, pi/2)");
   require(goal_search_step > 0.0, "goal_search_step must be > 0");
   require(goal_search_steps >= 0, "goal_search_steps must be >= 0");
+  require(max_orbit_step > 0.0 && max_orbit_step <= M_PI, "max_orbit_step must be in (0, pi]");
   require(heading_speed > 0.0, "heading_speed must be > 0");
   require(subject_keep_out >= 0.0 && subject_keep_out < field.min_distance,
           "subject_keep_out must be in [0, field.min_distance)");
@@ -175,7 +177,12 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
   problem.goal_position = *plan.goal;
   problem.goal_velocity = Eigen::Vector3d(subject.velocity.x(), subject.velocity.y(), 0.0);
   if (!map.grid.inWindow(*plan.goal)) {
-    const std::optional<Eigen::Vector3d> waypoint = waypointTowards(vehicle.position, *plan.goal, map);
+    // The straight line from a drone behind the subject to a view in front of them crosses the
+    // subject's keep-out: round a subject in the map, go round them.
+    const Eigen::Vector3d centre = predicted + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height);
+    std::optional<Eigen::Vector3d> waypoint;
+    if (map.grid.inWindow(centre)) waypoint = orbitWaypoint(vehicle.position, *plan.goal, centre, map);
+    if (!waypoint) waypoint = waypointTowards(vehicle.position, *plan.goal, map);
     if (!waypoint) {
       plan.goal_reason += "; no free waypoint towards it";
       return finish();
@@ -199,6 +206,21 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
     addYawAndPitch(time, vehicle, subject, &*plan.trajectory);
   }
   return finish();
+}
+
+std::optional<Eigen::Vector3d> TrackingPlanner::orbitWaypoint(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
+                                                              const Eigen::Vector3d& centre,
+                                                              const mapping::MapSnapshot& map) const {
+  const Eigen::Vector2d to_goal = (goal - centre).head<2>(), to_vehicle = (from - centre).head<2>();
+  if (to_vehicle.norm() < 1e-6) return std::nullopt;
+  const double vehicle_bearing = std::atan2(to_vehicle.y(), to_vehicle.x());
+  const double turn = active_hpe::wrapToPi(std::atan2(to_goal.y(), to_goal.x()) - vehicle_bearing);
+  const double bearing = vehicle_bearing + std::clamp(turn, -config_.max_orbit_step, config_.max_orbit_step);
+  const Eigen::Vector3d p(centre.x() + to_goal.norm() * std::cos(bearing), centre.y() + to_goal.norm() * std::sin(bearing),
+                          goal.z());
+  if (!map.grid.inWindow(p) || map.grid.isInflatedOccupied(p) || map.esdf.distance(p) < config_.viewpoints.collision_margin)
+    return std::nullopt;
+  return p;
 }
 
 std::optional<Eigen::Vector3d> TrackingPlanner::waypointTowards(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,

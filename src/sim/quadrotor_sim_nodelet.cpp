@@ -148,6 +148,8 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     sample.velocity = Eigen::Vector3d(msg->velocity.x, msg->velocity.y, msg->velocity.z);
     subject_states_.push_back(sample);
     while (subject_states_.size() > kSubjectStatesKept) subject_states_.pop_front();
+    // The person's state of this time has arrived (an acknowledger only when listed).
+    clock_->acknowledge(human_sub_.getTopic(), sample.stamp);
   }
 
   void onFrameAck(const std_msgs::Header::ConstPtr& msg) {
@@ -156,9 +158,9 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
                             msg->frame_id.c_str(), joined(settings_.clock.acknowledgers).c_str());
   }
 
-  // The subject the gimbal aims at, at sim time `time`: the person as of the latest camera frame
-  // (a state that has surely arrived, in lockstep, whatever the order of the messages), moved on
-  // with their velocity.
+  // The subject the gimbal aims at, at sim time `time`: the person as of the latest camera frame (in
+  // lockstep that frame waited for their state, when /human/state is one of the acknowledgers), moved
+  // on with their velocity.
   std::optional<Eigen::Vector3d> subjectAt(double time) const {
     const double frame_time = std::floor(time / settings_.clock.frame_period + 1e-6) * settings_.clock.frame_period;
     for (auto it = subject_states_.rbegin(); it != subject_states_.rend(); ++it) {

@@ -234,6 +234,25 @@ TEST(TrackingPlanner, ASubjectBeyondTheLocalMapIsApproached) {
   EXPECT_NE(plan.goal_reason.find("beyond the local map"), std::string::npos);
 }
 
+TEST(TrackingPlanner, AViewBeyondTheLocalMapOnTheFarSideOfTheSubjectIsApproachedRoundThem) {
+  // The drone 5 m behind the subject (heading +x), its 14 m window centred on it: the front view,
+  // 4 m ahead of the subject, is beyond the window, and the straight line to it runs through the
+  // subject and their keep-out. The drone goes round them instead, a step at a time.
+  const MapSnapshot map = test::unknownMap(Eigen::Vector3d(14.0, 14.0, 4.0), Eigen::Vector3d(-5.0, 0.0, 1.8));
+  TrackingPlannerConfig config;
+  config.mode = ViewMode::kFront;
+  TrackingPlanner planner(config);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(-5.0, 0.0, 1.5);
+  const TrackingPlan plan = planner.plan(0.0, vehicle, SubjectState{}, nullptr, map);
+  ASSERT_TRUE(plan.ok()) << plan.goal_reason << " " << toString(plan.path.status) << " "
+                         << toString(plan.path.front_end_status);
+  EXPECT_NE(plan.goal_reason.find("beyond the local map"), std::string::npos);
+  const Eigen::Vector3d end = plan.trajectory->position.evaluate(plan.trajectory->position.duration());
+  EXPECT_GT(std::abs(end.y()), 2.5) << end.transpose();          // to one side of the subject
+  EXPECT_GT(end.head<2>().norm(), config.subject_keep_out) << end.transpose();
+  EXPECT_GT(closestApproach(*plan.trajectory), 1.85);
+}
 
 TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsApproached) {
   // The best views (azimuth 90 deg, at the preferred distance) lie in space the camera has not seen:

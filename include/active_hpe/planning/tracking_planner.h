@@ -63,6 +63,9 @@ struct TrackingPlannerConfig {
   double baseline_elevation = 0.35;    // rad above the horizontal, fixed-view modes and the default view
   double goal_search_step = 0.2618;    // rad (15 deg): a fixed view in collision looks this far to each side
   int goal_search_steps = 6;
+  // rad: a view beyond the local map, round a subject inside it, is approached along the circle round
+  // the subject, at most this far round per plan, not along the straight line through them.
+  double max_orbit_step = 1.0472;
   // m: the optimizer keeps the vehicle this far (horizontally) from the subject's path from now to
   // prediction_time ahead (subject_keep_out.h), in every mode; 0: no keep-out. Below field.min_distance.
   double subject_keep_out = 2.0;
@@ -108,6 +111,10 @@ class TrackingPlanner {
   // A goal beyond the local map is approached through a free point near the window's edge.
   std::optional<Eigen::Vector3d> waypointTowards(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
                                                  const mapping::MapSnapshot& map) const;
+  // A view beyond the local map round a subject (centre) inside it: the point of the same distance
+  // and height at most max_orbit_step round from the vehicle's bearing towards the view's, if free.
+  std::optional<Eigen::Vector3d> orbitWaypoint(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
+                                               const Eigen::Vector3d& centre, const mapping::MapSnapshot& map) const;
   // The goal, or with observed space the nearest point towards it that the front end may end at.
   Eigen::Vector3d observedApproach(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
                                    const mapping::OccupancyGrid& grid) const;
