@@ -13,6 +13,21 @@
 namespace active_hpe::planning {
 namespace {
 
+// The point nearest `to` on the segment from `from` to `to`, walking back towards `from` in steps of
+// `spacing` (m), at which `usable` holds; none if it holds nowhere short of `from`.
+template <typename Predicate>
+std::optional<Eigen::Vector3d> lastPointWhere(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double spacing,
+                                              Predicate usable) {
+  const Eigen::Vector3d line = to - from;
+  const double length = line.norm();
+  if (length < 1e-9) return std::nullopt;
+  for (double s = length; s > 0.0; s -= spacing) {
+    const Eigen::Vector3d p = from + line * (s / length);
+    if (usable(p)) return p;
+  }
+  return std::nullopt;
+}
+
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
@@ -235,14 +250,10 @@ std::optional<Eigen::Vector3d> TrackingPlanner::waypointTowards(const Eigen::Vec
     if (direction[a] > 1e-9) reach = std::min(reach, (high[a] - from[a]) / direction[a]);
     if (direction[a] < -1e-9) reach = std::min(reach, (low[a] - from[a]) / direction[a]);
   }
-  const double step = map.grid.resolution() / direction.norm();
-  for (double s = reach; s > 0.0; s -= step) {
-    const Eigen::Vector3d p = from + s * direction;
-    if (map.grid.inWindow(p) && !map.grid.isInflatedOccupied(p) &&
-        map.esdf.distance(p) >= config_.viewpoints.collision_margin)
-      return p;
-  }
-  return std::nullopt;
+  return lastPointWhere(from, from + reach * direction, map.grid.resolution(), [&](const Eigen::Vector3d& p) {
+    return map.grid.inWindow(p) && !map.grid.isInflatedOccupied(p) &&
+           map.esdf.distance(p) >= config_.viewpoints.collision_margin;
+  });
 }
 
 Eigen::Vector3d TrackingPlanner::observedApproach(const Eigen::Vector3d& from, const Eigen::Vector3d& goal,
@@ -253,12 +264,9 @@ Eigen::Vector3d TrackingPlanner::observedApproach(const Eigen::Vector3d& from, c
   const Eigen::Vector3d line = goal - from;
   if (line.norm() > config_.trajectory.front_end.observed_radius || line.norm() < 1e-9) return goal;
   const Eigen::Vector3d direction = line.normalized();
-  const double step = 0.5 * grid.resolution();
-  for (double s = line.norm(); s > 0.0; s -= step) {
-    const Eigen::Vector3d p = from + s * direction;
-    if (!grid.isInflatedOccupied(p) && isObserved(grid, p, direction, from, config_.trajectory.observed_space)) return p;
-  }
-  return from;
+  return lastPointWhere(from, goal, 0.5 * grid.resolution(), [&](const Eigen::Vector3d& p) {
+           return !grid.isInflatedOccupied(p) && isObserved(grid, p, direction, from, config_.trajectory.observed_space);
+         }).value_or(from);
 }
 
 void TrackingPlanner::addYawAndPitch(double time, const VehicleState& vehicle, const SubjectState& subject,

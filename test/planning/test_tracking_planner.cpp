@@ -4,6 +4,7 @@
 
 #include "active_hpe/planning/esdf_distance_field.h"
 #include "active_hpe/planning/tracking_planner.h"
+#include "active_hpe/planning/trajectory_execution.h"
 #include "test_maps.h"
 
 using namespace active_hpe::planning;
@@ -275,6 +276,8 @@ TEST(TrackingPlanner, WithObservedSpaceAViewTheCameraHasNotSeenIsApproached) {
   const Eigen::Vector3d end = position.evaluate(position.duration());
   EXPECT_FALSE(map.grid.isUnknown(end));
   EXPECT_LT((end - plan.decision->chosen->position).norm(), (vehicle.position - plan.decision->chosen->position).norm());
+  // The safety check of the executing trajectory accepts it on the map it was planned on.
+  EXPECT_TRUE(remainsSafe(*plan.trajectory, 10.1, map, config.trajectory));
 }
 
 TEST(TrackingPlanner, TheBodyFacesWhereItFliesAndTheSubjectWhenItStops) {
