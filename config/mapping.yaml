@@ -39,3 +39,4 @@ visualization_rate: 2.0         # Hz (sim time) of ~occupied_voxels, ~inflated_v
 esdf_slice_height: 1.5          # m (world z)
 prior_map: ""                   # .bt (e.g. config/worlds/<name>/world.bt) loaded as the window moves
 save_map_path: active_hpe_map.bt  # ~save_map writes here (relative paths: the node's working dir)
+frame_ack: false                # true (config/lockstep.yaml): acknowledge every depth frame on /sim/frame_ack once mapped

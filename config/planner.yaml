@@ -8,6 +8,8 @@ replan_rate: 15.0            # Hz (the paper's navigation rate)
 safety_check_rate: 20.0      # Hz: the executing trajectory against the latest map
 replan_latency: 0.05         # s: a new trajectory starts this far ahead of now
 max_tracking_error: 1.0      # m: replan from odometry when farther from the trajectory
+frame_ack: false             # true (config/lockstep.yaml): plan every camera frame once its field and map are in, and acknowledge it
+map_node: /mapping           # with frame_ack: the mapping nodelet whose acknowledgement says the map has the frame
 
 max_velocity: 2.5            # m/s, path speed
 max_acceleration: 3.0        # m/s^2
