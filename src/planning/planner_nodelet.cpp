@@ -191,12 +191,7 @@ class PlannerNodelet : public nodelet::Nodelet {
     // executing trajectory must still be safe on it, or the vehicle holds.
     if (!plan(now) && executing_ && fsm_->shouldPlan()) {
       const auto map = mapping::MapRegistry::latest(node_config_.map_name);
-      if (map && !remainsSafe(*executing_, now.toSec(), *map, planner_->config().trajectory)) {
-        NODELET_WARN_THROTTLE(1.0, "PlannerNodelet: no new trajectory, and the one ahead comes closer than %.2f m "
-                              "to an obstacle or leaves the observed space: holding",
-                              planner_->config().trajectory.optimizer.min_clearance);
-        publishHold(now);
-      }
+      if (map) holdUnlessSafe(*map, now);
     }
     acknowledger_->acknowledge(now);
   }
@@ -294,7 +289,14 @@ class PlannerNodelet : public nodelet::Nodelet {
       publishHeartbeat();  // a replan of its own between two of the timer's: the server waits for both
       replan(now, *map, "safety");
     }
-    if (!remainsSafe(*executing_, now.toSec(), *map, planner_->config().trajectory)) publishHold(now);
+    holdUnlessSafe(*map, now);
+  }
+
+  // The vehicle holds if the executing trajectory is no longer safe on `map`.
+  void holdUnlessSafe(const mapping::MapSnapshot& map, const ros::Time& now) {
+    if (remainsSafe(*executing_, now.toSec(), map, planner_->config().trajectory)) return;
+    NODELET_WARN_THROTTLE(1.0, "PlannerNodelet: no safe trajectory ahead: holding");
+    publishHold(now);
   }
 
   // ---- diagnostics and rviz ----

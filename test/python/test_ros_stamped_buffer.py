@@ -33,3 +33,5 @@ def test_wait_until_returns_once_a_message_of_that_time_arrives():
     threading.Timer(0.05, buffer.append, args=(stamped(2.0),)).start()
     assert buffer.wait_until(rospy.Time.from_sec(2.0), 5.0)
     assert buffer.nearest(rospy.Time.from_sec(2.0), 0.01) is not None
+    threading.Timer(0.05, buffer.append, args=(stamped(3.0),)).start()
+    assert buffer.nearest(rospy.Time.from_sec(3.0), 0.01, wait=5.0) is not None   # waited for it

@@ -17,8 +17,8 @@ def _keypoint_columns(with_confidence):
 # (evaluation.viewing): where the drone watched from at each scored frame, relative to the person's
 # facing; fields: the best and second-best cells the same way; plans: the goal the planner flew to and
 # the rank of the chosen view in the field, total_ms its wall time, total_cpu_ms the planner thread's
-# CPU time. A file from before a column was added loads with NaN in it. Keypoints: every frame's ground truth and HPE output (px,
-# NaN where missing), labelled flight data.
+# CPU time. A file from before a column was added loads with NaN in it. Keypoints: every frame's
+# ground truth and HPE output (px, NaN where missing), labelled flight data.
 SERIES = {
     "drone": ("x", "y", "z"),
     "subject": ("x", "y", "z", "heading"),

@@ -16,6 +16,15 @@ TOPIC = "/sim/frame_ack"
 READY_PERIOD = 0.25   # wall s between two "ready" acknowledgements while sim time is 0
 
 
+def pop_frame_ack(params):
+    """The ~frame_ack flag taken out of a node's private parameters (the node's wiring, not its
+    library's config); ValueError if it is not a bool."""
+    frame_ack = params.pop("frame_ack", False)
+    if not isinstance(frame_ack, bool):
+        raise ValueError(f"parameter ~frame_ack must be a bool, got {frame_ack!r}")
+    return frame_ack
+
+
 class FrameAcknowledger:
     def __init__(self, ready, name=None):
         """ready: a callable, true once the node can handle a frame; name: the node's name."""

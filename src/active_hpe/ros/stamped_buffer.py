@@ -21,8 +21,11 @@ class StampedBuffer:
             self.messages.append(msg)
             self.arrived.notify_all()
 
-    def nearest(self, stamp, max_offset):
-        """The message whose stamp is nearest stamp (rospy.Time), None if none within max_offset s."""
+    def nearest(self, stamp, max_offset, wait=0.0):
+        """The message whose stamp is nearest stamp (rospy.Time), None if none within max_offset s;
+        first waiting up to `wait` wall s for one stamped at or after stamp (wait_until)."""
+        if wait > 0.0:
+            self.wait_until(stamp, wait)
         with self.lock:
             best = min(self.messages, key=lambda m: abs((m.header.stamp - stamp).to_sec()), default=None)
         if best is None or abs((best.header.stamp - stamp).to_sec()) > max_offset:
