@@ -16,6 +16,7 @@ max_acceleration: 3.0        # m/s^2
 optimizer:
   lambda_p: 2.0              # weight of J_pose (active mode only)
   subject_weight: 20.0       # weight of the keep-out around the subject (every mode)
+  visibility_weight: 2.0     # weight of the subject's line of sight along the trajectory (every mode; 0: off)
   safety_margin: 0.7         # m: rho of the collision penalty
   min_clearance: 0.4         # m of ESDF: a trajectory closer than this to an obstacle is refused
 retiming:                    # time re-allocation along the path (src/planning path_retiming.h)
@@ -39,6 +40,10 @@ viewpoints:
   max_height: 3.5
   switch_gain: 0.05          # a new view must be this much better to take over
   switch_gain_per_radian: 0.02  # and better by this much more per radian round the subject from the current view
+visibility:                  # the line of sight to the subject along the trajectory (subject_visibility.h)
+  margin: 0.5                # m: a line of sight closer than this to an obstacle costs
+  spacing: 0.3               # m between its samples
+  subject_clearance: 1.0     # m short of the subject where it ends (the person is in the map too)
 prediction_time: 0.5         # s: the goal is placed where the subject will be
 subject_keep_out: 2.0        # m, horizontal: the trajectory keeps off the subject's path until then (0: off)
 heading_speed: 0.5           # m/s: the body faces its velocity plus this towards the subject (hovering: the

@@ -14,6 +14,7 @@ add_library(active_hpe_planning
   perception_field.cpp
   pesdf.cpp
   subject_keep_out.cpp
+  subject_visibility.cpp
   viewpoint_selector.cpp
   tracking_planner.cpp
   trajectory_execution.cpp
@@ -42,7 +43,7 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   foreach(test_name uniform_bspline bspline_cost_terms bspline_optimizer kinodynamic_astar trajectory_planner
-                    perception_field pesdf subject_keep_out viewpoint_selector tracking_planner trajectory_execution planner_state_machine
+                    perception_field pesdf subject_keep_out subject_visibility viewpoint_selector tracking_planner trajectory_execution planner_state_machine
                     path_retiming observed_space)
     catkin_add_gtest(test_planning_${test_name} ${PROJECT_SOURCE_DIR}/test/planning/test_${test_name}.cpp)
     target_link_libraries(test_planning_${test_name} active_hpe_planning GTest::gtest_main)

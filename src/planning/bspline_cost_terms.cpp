@@ -90,4 +90,17 @@ double addFieldCost(const Eigen::Matrix3Xd& q, ColumnRange range, const FieldCos
   return weight * cost;
 }
 
+double addTimedFieldCost(const Eigen::Matrix3Xd& q, ColumnRange range, double knot_span, int degree,
+                         const TimedFieldCost& field, double weight, Eigen::Matrix3Xd* gradient) {
+  double cost = 0.0;
+  Eigen::Vector3d field_gradient;
+  for (int i = range.first; i <= range.last; ++i) {
+    // The Greville abscissa of control point i: the mean of the knots it spans, the domain from 0.
+    const double time = knot_span * (i - 0.5 * (degree - 1));
+    cost += field.valueAndGradient(time, q.col(i), &field_gradient);
+    gradient->col(i) += weight * field_gradient;
+  }
+  return weight * cost;
+}
+
 }  // namespace active_hpe::planning

@@ -36,6 +36,7 @@ void BsplineOptimizerConfig::validate() const {
   requireNonNegative(fitness_weight, "fitness_weight");
   requireNonNegative(field_weight, "field_weight");
   requireNonNegative(subject_weight, "subject_weight");
+  requireNonNegative(visibility_weight, "visibility_weight");
   requirePositive(safety_margin, "safety_margin");
   requirePositive(max_velocity, "max_velocity");
   requirePositive(max_acceleration, "max_acceleration");
@@ -66,9 +67,8 @@ const char* toString(OptimizationStatus status) {
 BsplineOptimizer::BsplineOptimizer(const BsplineOptimizerConfig& config) : config_(config) { config_.validate(); }
 
 double BsplineOptimizer::totalCost(const Eigen::Matrix3Xd& q, double knot_span, int degree,
-                                   const DistanceField& distance, const Eigen::Matrix3Xd* reference,
-                                   const FieldCost* field, double collision_weight_scale,
-                                   Eigen::Matrix3Xd* gradient, const FieldCost* subject) const {
+                                   const DistanceField& distance, const CostTerms& terms,
+                                   double collision_weight_scale, Eigen::Matrix3Xd* gradient) const {
   gradient->setZero(3, q.cols());
   const ColumnRange free{degree, static_cast<int>(q.cols()) - 1 - degree};
   double cost = addSmoothnessCost(q, config_.smoothness_weight, gradient);
@@ -76,11 +76,14 @@ double BsplineOptimizer::totalCost(const Eigen::Matrix3Xd& q, double knot_span, 
                            gradient);
   cost += addFeasibilityCost(q, knot_span, config_.max_velocity, config_.max_acceleration, config_.feasibility_weight,
                              gradient);
-  if (reference != nullptr && config_.fitness_weight > 0.0)
-    cost += addFitnessCost(q, free, *reference, config_.fitness_weight, gradient);
-  if (field != nullptr && config_.field_weight > 0.0) cost += addFieldCost(q, free, *field, config_.field_weight, gradient);
-  if (subject != nullptr && config_.subject_weight > 0.0)
-    cost += addFieldCost(q, free, *subject, config_.subject_weight, gradient);
+  if (terms.reference != nullptr && config_.fitness_weight > 0.0)
+    cost += addFitnessCost(q, free, *terms.reference, config_.fitness_weight, gradient);
+  if (terms.field != nullptr && config_.field_weight > 0.0)
+    cost += addFieldCost(q, free, *terms.field, config_.field_weight, gradient);
+  if (terms.subject != nullptr && config_.subject_weight > 0.0)
+    cost += addFieldCost(q, free, *terms.subject, config_.subject_weight, gradient);
+  if (terms.visibility != nullptr && config_.visibility_weight > 0.0)
+    cost += addTimedFieldCost(q, free, knot_span, degree, *terms.visibility, config_.visibility_weight, gradient);
   return cost;
 }
 
@@ -91,17 +94,14 @@ namespace {
 class FreeControlPointObjective {
  public:
   FreeControlPointObjective(const BsplineOptimizer& optimizer, Eigen::Matrix3Xd control_points, double knot_span,
-                            int degree, const DistanceField& distance, const Eigen::Matrix3Xd* reference,
-                            const FieldCost* field, const FieldCost* subject)
+                            int degree, const DistanceField& distance, const CostTerms& terms)
       : optimizer_(optimizer),
         q_(std::move(control_points)),
         gradient_(3, q_.cols()),
         knot_span_(knot_span),
         degree_(degree),
         distance_(distance),
-        reference_(reference),
-        field_(field),
-        subject_(subject) {}
+        terms_(terms) {}
 
   int numFree() const { return static_cast<int>(q_.cols()) - 2 * degree_; }
   Eigen::VectorXd freeVector() const {
@@ -114,8 +114,8 @@ class FreeControlPointObjective {
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     q_.middleCols(degree_, numFree()) = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, numFree());
-    const double cost = optimizer_.totalCost(q_, knot_span_, degree_, distance_, reference_, field_,
-                                             collision_weight_scale_, &gradient_, subject_);
+    const double cost = optimizer_.totalCost(q_, knot_span_, degree_, distance_, terms_, collision_weight_scale_,
+                                             &gradient_);
     Eigen::Map<Eigen::Matrix3Xd>(grad.data(), 3, numFree()) = gradient_.middleCols(degree_, numFree());
     if (cost < best_cost_) {
       best_cost_ = cost;
@@ -138,9 +138,7 @@ class FreeControlPointObjective {
   double knot_span_;
   int degree_;
   const DistanceField& distance_;
-  const Eigen::Matrix3Xd* reference_;
-  const FieldCost* field_;
-  const FieldCost* subject_;
+  const CostTerms& terms_;
   double collision_weight_scale_ = 1.0;
   double best_cost_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x_;
@@ -149,16 +147,15 @@ class FreeControlPointObjective {
 }  // namespace
 
 OptimizationResult BsplineOptimizer::optimize(const UniformBspline& initial, const DistanceField& distance,
-                                              const Eigen::Matrix3Xd* reference, const FieldCost* field,
-                                              const FieldCost* subject) const {
+                                              const CostTerms& terms) const {
   OptimizationResult result;
   const int degree = initial.degree();
   if (initial.dimension() != 3 || initial.numControlPoints() <= 2 * degree) {
     result.message = "need a 3-D spline with more than 2 * degree control points";
     return result;
   }
-  if (reference != nullptr && reference->cols() != initial.numControlPoints()) {
-    result.message = "reference path has " + std::to_string(reference->cols()) + " points for " +
+  if (terms.reference != nullptr && terms.reference->cols() != initial.numControlPoints()) {
+    result.message = "reference path has " + std::to_string(terms.reference->cols()) + " points for " +
                      std::to_string(initial.numControlPoints()) + " control points";
     return result;
   }
@@ -168,8 +165,7 @@ OptimizationResult BsplineOptimizer::optimize(const UniformBspline& initial, con
   // that was never seen.
   {
     Eigen::Matrix3Xd gradient;
-    const double cost = totalCost(initial.controlPoints(), initial.knotSpan(), degree, distance, reference, field,
-                                  1.0, &gradient, subject);
+    const double cost = totalCost(initial.controlPoints(), initial.knotSpan(), degree, distance, terms, 1.0, &gradient);
     if (!std::isfinite(cost) || !gradient.allFinite()) {
       result.status = OptimizationStatus::kNonFiniteCost;
       result.cost = cost;
@@ -189,8 +185,7 @@ OptimizationResult BsplineOptimizer::optimize(const UniformBspline& initial, con
   param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE;
   LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchNocedalWright> solver(param);
 
-  FreeControlPointObjective objective(*this, initial.controlPoints(), initial.knotSpan(), degree, distance,
-                                      reference, field, subject);
+  FreeControlPointObjective objective(*this, initial.controlPoints(), initial.knotSpan(), degree, distance, terms);
   Eigen::VectorXd x = objective.freeVector();
   double collision_scale = 1.0;
   for (int run = 0;; ++run) {

@@ -56,6 +56,7 @@ TrackingPlannerConfig trackingPlannerConfigFromRos(ParamReader& p) {
   read(p, "optimizer/fitness_weight", &o.fitness_weight);
   read(p, "optimizer/lambda_p", &o.field_weight);
   read(p, "optimizer/subject_weight", &o.subject_weight);
+  read(p, "optimizer/visibility_weight", &o.visibility_weight);
   read(p, "optimizer/safety_margin", &o.safety_margin);
   read(p, "optimizer/min_clearance", &o.min_clearance);
   read(p, "optimizer/max_iterations", &o.max_iterations);
@@ -78,6 +79,9 @@ TrackingPlannerConfig trackingPlannerConfigFromRos(ParamReader& p) {
   v.preferred_distance = 0.5 * (c.field.min_distance + c.field.max_distance);
   read(p, "pesdf/lambda", &c.pesdf.lambda);
   read(p, "pesdf/rho", &c.pesdf.rho);
+  read(p, "visibility/margin", &c.visibility.margin);
+  read(p, "visibility/spacing", &c.visibility.spacing);
+  read(p, "visibility/subject_clearance", &c.visibility.subject_clearance);
   read(p, "prediction_time", &c.prediction_time);
   read(p, "subject_keep_out", &c.subject_keep_out);
   read(p, "heading_speed", &c.heading_speed);

@@ -73,6 +73,7 @@ void TrackingPlannerConfig::validate() const {
   viewpoints.validate();
   field.validate();
   pesdf.validate();
+  visibility.validate();
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("TrackingPlannerConfig." + what);
   };
@@ -214,7 +215,22 @@ TrackingPlan TrackingPlanner::plan(double time, const VehicleState& vehicle, con
   const AstarResult front_end = trajectory_planner_.searchFrontEnd(map.grid, problem);
   plan.front_end_ms = elapsedMs(front_end_start);
   const auto optimization_start = std::chrono::steady_clock::now();
-  plan.path = trajectory_planner_.optimizeFrontEndPath(map.grid, distance, front_end, pose_cost, problem.subject);
+  std::optional<SubjectVisibility> visibility;
+  if (config_.trajectory.optimizer.visibility_weight > 0.0)
+    visibility.emplace(distance, subject.predict(time) + Eigen::Vector3d(0.0, 0.0, config_.viewpoints.look_at_height),
+                       Eigen::Vector3d(subject.velocity.x(), subject.velocity.y(), 0.0), config_.prediction_time,
+                       config_.visibility);
+  CostTerms terms;
+  terms.field = pose_cost;
+  terms.subject = problem.subject;
+  terms.visibility = visibility ? &*visibility : nullptr;
+  plan.path = trajectory_planner_.optimizeFrontEndPath(map.grid, distance, front_end, terms);
+  // The line of sight is a preference: where keeping it would not leave a clear, feasible curve
+  // (a shadow crossed close by its trunk), the way is planned without it.
+  if (!plan.path.ok() && terms.visibility != nullptr && front_end.ok()) {
+    terms.visibility = nullptr;
+    plan.path = trajectory_planner_.optimizeFrontEndPath(map.grid, distance, front_end, terms);
+  }
   plan.optimization_ms = elapsedMs(optimization_start);
   if (plan.path.ok()) {
     plan.trajectory = Trajectory{0, time, *plan.path.trajectory, std::nullopt, std::nullopt};

@@ -55,8 +55,7 @@ AstarResult TrajectoryPlanner::searchFrontEnd(const mapping::OccupancyGrid& grid
 }
 
 PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid& grid, const DistanceField& distance,
-                                                   const AstarResult& front_end, const FieldCost* field,
-                                                   const FieldCost* subject) const {
+                                                   const AstarResult& front_end, CostTerms terms) const {
   PlanResult result;
   result.front_end_status = front_end.status;
   result.front_end_expanded = front_end.expanded_nodes;
@@ -76,7 +75,8 @@ PlanResult TrajectoryPlanner::optimizeFrontEndPath(const mapping::OccupancyGrid&
       UniformBspline::fit(samples, interval, front_end.start_velocity, front_end.start_acceleration,
                           front_end.end_velocity, front_end.end_acceleration);
   const Eigen::Matrix3Xd reference = initial.controlPoints();
-  const OptimizationResult optimized = optimizer_.optimize(initial, distance, &reference, field, subject);
+  terms.reference = &reference;
+  const OptimizationResult optimized = optimizer_.optimize(initial, distance, terms);
   result.optimization_status = optimized.status;
   result.min_clearance = optimized.min_clearance;
   result.optimizer_iterations = optimized.iterations;
@@ -142,7 +142,10 @@ bool TrajectoryPlanner::staysInWindow(const UniformBspline& path, const mapping:
 
 PlanResult TrajectoryPlanner::plan(const mapping::OccupancyGrid& grid, const DistanceField& distance,
                                    const PlanningProblem& problem, const FieldCost* field) {
-  return optimizeFrontEndPath(grid, distance, searchFrontEnd(grid, problem), field, problem.subject);
+  CostTerms terms;
+  terms.field = field;
+  terms.subject = problem.subject;
+  return optimizeFrontEndPath(grid, distance, searchFrontEnd(grid, problem), terms);
 }
 
 }  // namespace active_hpe::planning

@@ -142,7 +142,9 @@ void optimizeSpline(FuzzedDataProvider& in) {
     nan_field = in.ConsumeIntegralInRange(0, 3) == 0;
     pose_field.emplace(nan_field ? Eigen::Vector3d::Constant(std::nan("")) : Eigen::Vector3d(in.ConsumeFloatingPointInRange(-10.0, 10.0), 0.0, 1.5));
   }
-  const OptimizationResult result = optimizer.optimize(*spline, field, nullptr, pose_field ? &*pose_field : nullptr);
+  CostTerms terms;
+  terms.field = pose_field ? &*pose_field : nullptr;
+  const OptimizationResult result = optimizer.optimize(*spline, field, terms);
   if (result.ok() && !(result.trajectory && result.trajectory->controlPoints().allFinite())) std::abort();
   // A non-finite cost at the start is reported as such, with no trajectory.
   const bool has_free_points = spline->dimension() == 3 && spline->numControlPoints() > 2 * degree;

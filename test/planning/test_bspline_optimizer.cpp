@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "active_hpe/planning/bspline_optimizer.h"
+#include "active_hpe/planning/subject_visibility.h"
 #include "active_hpe/planning/trajectory_clearance.h"
 #include "analytic_fields.h"
 
@@ -38,7 +39,9 @@ class NanField : public FieldCost {
 void expectNonFiniteCostRefusal(const UniformBspline& initial, const FieldCost* field = nullptr) {
   const CylinderField distance({{{4.0, 0.1}, 0.3}});
   const Eigen::MatrixXd before = initial.controlPoints();
-  const OptimizationResult result = BsplineOptimizer().optimize(initial, distance, nullptr, field);
+  CostTerms terms;
+  terms.field = field;
+  const OptimizationResult result = BsplineOptimizer().optimize(initial, distance, terms);
   EXPECT_EQ(result.status, OptimizationStatus::kNonFiniteCost) << result.message;
   EXPECT_FALSE(result.ok());
   EXPECT_FALSE(result.trajectory.has_value());
@@ -81,13 +84,27 @@ TEST(BsplineOptimizer, TotalCostGradientMatchesFiniteDifferences) {
   config.feasibility_weight = 0.5;
   config.max_velocity = 1.0;
   const BsplineOptimizer optimizer(config);
-  const CylinderField field({{{3.0, 0.1}, 0.3}});
+  const CylinderField field({{{3.0, 0.1}, 0.3}, {{3.5, 1.6}, 0.2}});
   const BowlField bowl(Eigen::Vector3d(3.0, 2.0, 1.0));
+  // A subject beyond the second trunk, walking: the lines of sight pass it within the margin.
+  const SubjectVisibility visibility(field, Eigen::Vector3d(3.0, 4.0, 1.0), Eigen::Vector3d(0.5, 0.0, 0.0), 2.0);
   Eigen::Matrix3Xd q = straightLine(6.0, 8, 0.4).controlPoints();
   q.row(1).array() += 0.05;
   const Eigen::Matrix3Xd reference = straightLine(6.0, 8, 0.4).controlPoints();
+  CostTerms terms;
+  terms.reference = &reference;
+  terms.field = &bowl;
+  terms.visibility = &visibility;
   Eigen::Matrix3Xd analytic;
-  optimizer.totalCost(q, 0.4, 3, field, &reference, &bowl, 2.0, &analytic);
+  optimizer.totalCost(q, 0.4, 3, field, terms, 2.0, &analytic);
+  {
+    Eigen::Matrix3Xd without;
+    CostTerms no_visibility = terms;
+    no_visibility.visibility = nullptr;
+    ASSERT_GT(optimizer.totalCost(q, 0.4, 3, field, terms, 2.0, &without) -
+                  optimizer.totalCost(q, 0.4, 3, field, no_visibility, 2.0, &without), 1e-3)
+        << "the line-of-sight term must act in this check";
+  }
   Eigen::Matrix3Xd scratch;
   const double h = 1e-6;
   for (int c = 3; c < q.cols() - 3; ++c) {
@@ -95,8 +112,8 @@ TEST(BsplineOptimizer, TotalCostGradientMatchesFiniteDifferences) {
       Eigen::Matrix3Xd plus = q, minus = q;
       plus(r, c) += h;
       minus(r, c) -= h;
-      const double numeric = (optimizer.totalCost(plus, 0.4, 3, field, &reference, &bowl, 2.0, &scratch) -
-                              optimizer.totalCost(minus, 0.4, 3, field, &reference, &bowl, 2.0, &scratch)) /
+      const double numeric = (optimizer.totalCost(plus, 0.4, 3, field, terms, 2.0, &scratch) -
+                              optimizer.totalCost(minus, 0.4, 3, field, terms, 2.0, &scratch)) /
                              (2 * h);
       EXPECT_NEAR(analytic(r, c), numeric, 1e-5 * (1 + std::fabs(numeric))) << r << "," << c;
     }
@@ -143,7 +160,9 @@ TEST(BsplineOptimizer, FieldTermPullsTheMiddleTowardsItsMinimum) {
   const BowlField bowl(Eigen::Vector3d(4.0, 1.0, 1.0));
   BsplineOptimizerConfig config;
   config.field_weight = 0.05;
-  const OptimizationResult result = BsplineOptimizer(config).optimize(straightLine(8.0, 10, 0.6), nothing, nullptr, &bowl);
+  CostTerms terms;
+  terms.field = &bowl;
+  const OptimizationResult result = BsplineOptimizer(config).optimize(straightLine(8.0, 10, 0.6), nothing, terms);
   ASSERT_TRUE(result.ok()) << result.message;
   // The bowl's minimum is at y = 1; smoothness and the fixed ends hold the curve back near them.
   const UniformBspline& path = *result.trajectory;

@@ -212,6 +212,65 @@ TEST(TrackingPlanner, FliesAroundTheSubjectNotThroughIt) {
   EXPECT_GT(closestApproach(*around.trajectory), 1.85);
 }
 
+// The share of a trajectory's time from which the map hides a standing subject at the origin.
+double hiddenShare(const Trajectory& trajectory, const MapSnapshot& map) {
+  const EsdfDistanceField distance(map.esdf);
+  const SubjectVisibility visibility(distance, Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d::Zero(), 0.0);
+  int hidden = 0, samples = 0;
+  for (double t = 0.0; t <= trajectory.position.duration(); t += 0.02, ++samples)
+    hidden += visibility.lineClearance(t, trajectory.position.evaluate(t)) < 0.0;
+  return static_cast<double>(hidden) / samples;
+}
+
+// A 14 x 14 x 4 m window around the subject at the origin with one trunk of 0.6 m at (x, y).
+MapSnapshot mapWithTrunkAt(double x, double y) {
+  MapSnapshot map = test::unknownMap(Eigen::Vector3d(14.0, 14.0, 4.0), Eigen::Vector3d(0.0, 0.0, 1.8));
+  for (double z = 0.1; z < 3.6; z += 0.2)
+    for (double dx = -0.2; dx <= 0.2; dx += 0.2)
+      for (double dy = -0.2; dy <= 0.2; dy += 0.2) map.grid.setOccupied(Eigen::Vector3d(x + dx, y + dy, z));
+  map.esdf.update(map.grid);
+  return map;
+}
+
+TEST(TrackingPlanner, KeepsTheSubjectInSightOnTheWayToTheView) {
+  // From the subject's left to the front view: a trunk between the subject and the straight way
+  // there hides them from part of it, in every mode; the line-of-sight term bends the way.
+  const MapSnapshot map = mapWithTrunkAt(0.5, 2.0);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(0.0, 4.0, 2.0);
+  TrackingPlannerConfig config;
+  config.mode = ViewMode::kFront;
+  TrackingPlanner watching(config);
+  config.trajectory.optimizer.visibility_weight = 0.0;
+  TrackingPlanner blind(config);
+  const TrackingPlan straight = blind.plan(0.0, vehicle, SubjectState{}, nullptr, map);
+  ASSERT_TRUE(straight.ok()) << toString(straight.path.status);
+  const TrackingPlan bent = watching.plan(0.0, vehicle, SubjectState{}, nullptr, map);
+  ASSERT_TRUE(bent.ok()) << toString(bent.path.status);
+  EXPECT_GT(hiddenShare(*straight.trajectory, map), 0.08);
+  EXPECT_LT(hiddenShare(*bent.trajectory, map), 0.6 * hiddenShare(*straight.trajectory, map));
+  EXPECT_GE(bent.path.min_clearance, config.trajectory.optimizer.min_clearance);
+}
+
+TEST(TrackingPlanner, WhereTheLineOfSightCannotBeKeptSafelyTheWayIsPlannedWithoutIt) {
+  // The trunk stands beside the straight way, and the view past it lies on its other side: the
+  // line-of-sight term alone pulls the curve into the trunk. The plan is the one without it.
+  const MapSnapshot map = mapWithTrunkAt(1.5, 1.5);
+  VehicleState vehicle;
+  vehicle.position = Eigen::Vector3d(0.0, 4.0, 2.0);
+  TrackingPlannerConfig config;
+  config.mode = ViewMode::kFront;
+  TrackingPlanner watching(config);
+  config.trajectory.optimizer.visibility_weight = 0.0;
+  TrackingPlanner blind(config);
+  const TrackingPlan plan = watching.plan(0.0, vehicle, SubjectState{}, nullptr, map);
+  ASSERT_TRUE(plan.ok()) << toString(plan.path.status);
+  const TrackingPlan without = blind.plan(0.0, vehicle, SubjectState{}, nullptr, map);
+  ASSERT_TRUE(without.ok());
+  EXPECT_TRUE(plan.trajectory->position.controlPoints().isApprox(without.trajectory->position.controlPoints()));
+  EXPECT_GE(plan.path.min_clearance, config.trajectory.optimizer.min_clearance);
+}
+
 TEST(TrackingPlanner, TheKeepOutMustLieInsideTheViewingBand) {
   TrackingPlannerConfig config;
   config.subject_keep_out = config.field.min_distance;

@@ -41,4 +41,9 @@ double addFitnessCost(const Eigen::Matrix3Xd& q, ColumnRange range, const Eigen:
 double addFieldCost(const Eigen::Matrix3Xd& q, ColumnRange range, const FieldCost& field, double weight,
                     Eigen::Matrix3Xd* gradient);
 
+// A field that depends on time (the subject's line of sight): sum over the range of
+// field(t[i], q[i]), t[i] the time along the spline (from the start of its domain) nearest q[i].
+double addTimedFieldCost(const Eigen::Matrix3Xd& q, ColumnRange range, double knot_span, int degree,
+                         const TimedFieldCost& field, double weight, Eigen::Matrix3Xd* gradient);
+
 }  // namespace active_hpe::planning

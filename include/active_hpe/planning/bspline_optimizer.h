@@ -4,7 +4,8 @@
 // fixed (they carry the boundary position, velocity and acceleration), and the cost is
 //   smoothness (jerk) + collision (the paper's c() on the ESDF below a safety margin)
 //   + feasibility (path speed / acceleration above the limits) + fitness to the front-end path
-//   + a pluggable field term (J_pose) + a second one for the subject's keep-out (subject_keep_out.h).
+//   + a pluggable field term (J_pose) + a second one for the subject's keep-out (subject_keep_out.h)
+//   + the subject's line of sight (subject_visibility.h).
 // The solver is LBFGS++'s L-BFGS with a strong-Wolfe (Nocedal-Wright) line search, capped by
 // iterations (never by wall clock, so results do not depend on the machine); a failed line search
 // restarts it from the best point (max_restarts). The result is then checked densely along the
@@ -29,6 +30,7 @@ struct BsplineOptimizerConfig {
   double fitness_weight = 0.0;   // 0: ignore the reference path
   double field_weight = 1.0;     // lambda_p of J_pose, when a field is given
   double subject_weight = 20.0;  // of the subject's keep-out, when one is given
+  double visibility_weight = 2.0;  // of the subject's line of sight, when one is given
   double safety_margin = 0.5;    // m: rho of the collision penalty
   double max_velocity = 2.0;     // m/s, path speed
   double max_acceleration = 3.0; // m/s^2, magnitude
@@ -68,23 +70,28 @@ struct OptimizationResult {
   bool ok() const { return status == OptimizationStatus::kSuccess; }
 };
 
+// The optional terms of the cost, each may be null.
+struct CostTerms {
+  const Eigen::Matrix3Xd* reference = nullptr;  // 3 x N target positions for the fitness term
+  const FieldCost* field = nullptr;             // J_pose
+  const FieldCost* subject = nullptr;           // the subject's keep-out
+  const TimedFieldCost* visibility = nullptr;   // the subject's line of sight
+};
+
 class BsplineOptimizer {
  public:
   explicit BsplineOptimizer(const BsplineOptimizerConfig& config = {});
   const BsplineOptimizerConfig& config() const { return config_; }
 
-  // reference: 3 x N target positions for the fitness term (same N as the control points), may be
-  // null; field: the J_pose term, may be null; subject: the subject's keep-out, may be null.
+  // terms.reference, when given, has as many columns as the spline has control points.
   OptimizationResult optimize(const UniformBspline& initial, const DistanceField& distance,
-                              const Eigen::Matrix3Xd* reference = nullptr, const FieldCost* field = nullptr,
-                              const FieldCost* subject = nullptr) const;
+                              const CostTerms& terms = {}) const;
 
   // The total cost and its gradient with respect to every control point (fixed ones included),
   // with the configured weights scaled by collision_weight_scale; for tests and diagnostics.
   double totalCost(const Eigen::Matrix3Xd& control_points, double knot_span, int degree,
-                   const DistanceField& distance, const Eigen::Matrix3Xd* reference, const FieldCost* field,
-                   double collision_weight_scale, Eigen::Matrix3Xd* gradient,
-                   const FieldCost* subject = nullptr) const;
+                   const DistanceField& distance, const CostTerms& terms, double collision_weight_scale,
+                   Eigen::Matrix3Xd* gradient) const;
 
  private:
   BsplineOptimizerConfig config_;

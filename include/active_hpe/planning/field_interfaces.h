@@ -22,4 +22,13 @@ class FieldCost {
   virtual double valueAndGradient(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const = 0;
 };
 
+// A cost on where the vehicle is at a time along the trajectory (s from its start), for what depends
+// on when it is there: the line of sight to a subject who walks on. The optimizer gives each control
+// point the time the curve passes nearest to it.
+class TimedFieldCost {
+ public:
+  virtual ~TimedFieldCost() = default;
+  virtual double valueAndGradient(double time, const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const = 0;
+};
+
 }  // namespace active_hpe::planning

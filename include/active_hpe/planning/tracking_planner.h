@@ -20,6 +20,7 @@
 #include "active_hpe/planning/trajectory.h"
 #include "active_hpe/planning/trajectory_planner.h"
 #include "active_hpe/planning/subject_keep_out.h"
+#include "active_hpe/planning/subject_visibility.h"
 #include "active_hpe/planning/viewpoint_selector.h"
 
 namespace active_hpe::planning {
@@ -56,6 +57,9 @@ struct TrackingPlannerConfig {
   ViewpointSelectorConfig viewpoints;
   PerceptionFieldConfig field;
   PEsdfConfig pesdf;
+  // The subject's line of sight along the trajectory, in every mode (its weight is the optimizer's
+  // visibility_weight; 0: off); the subject is predicted up to prediction_time ahead.
+  SubjectVisibilityConfig visibility;
   ViewMode mode = ViewMode::kActive;
   double prediction_time = 1.0;        // s: the goal is placed where the subject will be then
   double field_hold_time = 1.5;        // s: an older field no longer guides

@@ -80,9 +80,9 @@ class TrajectoryPlanner {
 
   // The two stages, for callers that time or inspect them separately (plan() = both).
   AstarResult searchFrontEnd(const mapping::OccupancyGrid& grid, const PlanningProblem& problem);
+  // terms: the optional cost terms (their reference is the front end's path, set here).
   PlanResult optimizeFrontEndPath(const mapping::OccupancyGrid& grid, const DistanceField& distance,
-                                  const AstarResult& front_end, const FieldCost* field = nullptr,
-                                  const FieldCost* subject = nullptr) const;
+                                  const AstarResult& front_end, CostTerms terms = {}) const;
 
  private:
   static TrajectoryPlannerConfig withSharedLimits(TrajectoryPlannerConfig config);
