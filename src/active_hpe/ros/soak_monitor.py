@@ -115,9 +115,9 @@ class SoakMonitor:
         return markdown
 
 
-def wait_for_sim_time_parameter(timeout):
+def wait_for_sim_time_parameter(timeout, caller_id="/soak_monitor"):
     """rospy reads /use_sim_time once, at init_node: wait until the launch has set it."""
-    master = rosgraph.Master("/soak_monitor")
+    master = rosgraph.Master(caller_id)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         try:
@@ -126,7 +126,7 @@ def wait_for_sim_time_parameter(timeout):
         except (OSError, rosgraph.MasterError):
             pass
         time.sleep(0.5)
-    raise SystemExit("soak_monitor: no /use_sim_time on the master: did the launch start?")
+    raise SystemExit(f"{caller_id.lstrip('/')}: no /use_sim_time on the master: did the launch start?")
 
 
 def main(argv=None):
