@@ -105,6 +105,7 @@ bool SimClock::release(double wall_now) {
     wait_start_ = wall_now;
   }
   const double waited = wall_now - wait_start_;
+  const bool starting = !started_;
   if (!started_) {
     if (!acknowledgedBy(0.0) && waited < config_.startup_timeout) return false;
     started_without_ = unacknowledged();
@@ -122,7 +123,10 @@ bool SimClock::release(double wall_now) {
     if (at_command) ++next_command_;
   }
   waiting_ = false;
-  rebase(wall_now);  // the wait is not time to catch up on
+  // A frame's or a command's wait is time to catch up on (by at most max_steps_per_tick per tick,
+  // never past the next hold): a loop slower than real time then runs at its own pace, instead of
+  // adding a paced frame period to every frame's wait. The wait for the start is not.
+  if (starting) rebase(wall_now);
   return true;
 }
 

@@ -171,6 +171,37 @@ TEST(SimClock, LockstepHoldsAtTheFirstStepAtOrAfterEachFrameTime) {
   EXPECT_EQ(clock.timeouts(), 0);
 }
 
+TEST(SimClock, LockstepCatchesUpOnAFramesWaitButNeverRunsAheadOfTheRealTimeFactor) {
+  sim::SimClockConfig config;
+  config.real_time_factor = 1.0;
+  config.step = 0.002;
+  config.frame_period = 0.1;  // 50 steps
+  config.max_steps_per_tick = 1000;
+  sim::SimClock clock = startedLockstepClock(config, {"/hpe"});
+  // Paced while the loop keeps up: 0.05 wall s after the start, 25 steps.
+  EXPECT_EQ(clock.stepsDue(0.0), 0);
+  EXPECT_EQ(clock.stepsDue(0.05), 25);
+  clock.advance(25);
+  EXPECT_EQ(clock.stepsDue(0.1), 25);  // up to the frame at 0.1 s
+  clock.advance(25);
+  // The frame takes the loop 0.25 wall s: once it is acknowledged, the next frame is due at once
+  // (sim time is behind the wall clock), not a paced frame period later.
+  EXPECT_EQ(clock.stepsDue(0.2), 0);
+  clock.acknowledge("/hpe", 0.1);
+  EXPECT_EQ(clock.stepsDue(0.35), 50);
+  clock.advance(50);
+  clock.acknowledge("/hpe", 0.2);
+  EXPECT_EQ(clock.stepsDue(0.36), 50);  // still behind: on to the frame at 0.3 s
+  clock.advance(50);
+  // Fast acknowledgements: caught up, it is paced again, never ahead of the wall clock.
+  clock.acknowledge("/hpe", 0.3);
+  EXPECT_EQ(clock.stepsDue(0.37), 35);  // to 0.37 sim s, not to the frame at 0.4 s
+  clock.advance(35);
+  EXPECT_EQ(clock.stepsDue(0.37), 0);
+  EXPECT_EQ(clock.stepsDue(0.38), 5);
+  EXPECT_EQ(clock.timeouts(), 0);
+}
+
 TEST(SimClock, LockstepHoldsAtEveryCommandTimeUntilItsCommandArrives) {
   sim::SimClockConfig config;
   config.real_time_factor = 0.0;

@@ -7,7 +7,9 @@
 //  - with a command period, every multiple of it is held until the position command stamped with
 //    that time has arrived, so a command takes effect at the step it was computed for (the
 //    simulator-controller handshake of PX4's lockstep).
-// A hold that is not released within a wall timeout goes on, and is counted.
+// A hold that is not released within a wall timeout goes on, and is counted. The wait at a hold is
+// caught up on afterwards, up to the real-time factor: a loop that needs longer than a frame period
+// per frame runs at its own pace, one that needs less at the real-time factor.
 
 #include <cstdint>
 #include <map>
