@@ -106,6 +106,18 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
   void onCommand(const active_hpe::PositionCommand::ConstPtr& msg) {
     // Whatever it holds, a command stamped with a held time releases it (lockstep).
     clock_->acknowledgeCommand(msg->header.stamp.toSec());
+    acceptCommand(msg);
+    stepIfReleased();
+  }
+
+  // Lockstep: the acknowledgement or command that releases a hold steps the simulation at once,
+  // not at the next tick of the wall timer (every odometry step waits for a command, so ticks would
+  // add up). The callbacks and the timer share one single-threaded queue.
+  void stepIfReleased() {
+    if (settings_.clock.lockstep) step();
+  }
+
+  void acceptCommand(const active_hpe::PositionCommand::ConstPtr& msg) {
     if (msg->trajectory_status == active_hpe::PositionCommand::TRAJECTORY_STATUS_EMPTY) return;  // nothing to follow yet
     if (!finite(msg->position) || !finite(msg->velocity) || !finite(msg->acceleration) || !std::isfinite(msg->yaw) ||
         !std::isfinite(msg->yaw_dot)) {
@@ -150,12 +162,14 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     while (subject_states_.size() > kSubjectStatesKept) subject_states_.pop_front();
     // The person's state of this time has arrived (an acknowledger only when listed).
     clock_->acknowledge(human_sub_.getTopic(), sample.stamp);
+    stepIfReleased();
   }
 
   void onFrameAck(const std_msgs::Header::ConstPtr& msg) {
     if (!clock_->acknowledge(msg->frame_id, msg->stamp.toSec()) && settings_.clock.lockstep)
       NODELET_WARN_THROTTLE(5.0, "lockstep: ignoring an acknowledgement from '%s', which is not one of clock/acknowledgers (%s)",
                             msg->frame_id.c_str(), joined(settings_.clock.acknowledgers).c_str());
+    stepIfReleased();
   }
 
   // The subject the gimbal aims at, at sim time `time`: the person as of the latest camera frame (in
@@ -169,7 +183,10 @@ class QuadrotorSimNodelet : public nodelet::Nodelet {
     return std::nullopt;
   }
 
-  void onTick(const ros::WallTimerEvent&) {
+  void onTick(const ros::WallTimerEvent&) { step(); }
+
+  // Takes the physics steps due now and publishes what they produced.
+  void step() {
     const bool started = clock_->started();
     const int due = clock_->stepsDue(ros::WallTime::now().toSec());
     if (!clock_->started()) {
